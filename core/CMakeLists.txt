@@ -1,0 +1,14 @@
+# core: the shared vocabulary (images and their files, errors, progress, timing, math types).
+add_library(fxtruth_core
+  error.cpp
+  image.cpp
+  image_io.cpp
+  progress.cpp
+)
+add_library(fxtruth::core ALIAS fxtruth_core)
+target_include_directories(fxtruth_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fxtruth_core
+  PUBLIC glm::glm fmt::fmt spdlog::spdlog
+  PRIVATE OpenImageIO::OpenImageIO fxtruth_warnings)
+target_compile_definitions(fxtruth_core PUBLIC GLM_ENABLE_EXPERIMENTAL
+                           FXTRUTH_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,34 @@
+// Image files: EXR with named float channels and header metadata (any EXR viewer shows them),
+// and tone-mapped sRGB PNG for reports. Through OpenImageIO.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/image.h"
+
+namespace fxt {
+
+// Writes every channel of `image` as 32-bit float, and its metadata as string attributes.
+// Writes to a temporary file beside `path` and renames it, so a crash never leaves half a file.
+void writeExr(const Image& image, const std::filesystem::path& path);
+
+// Reads all channels and the string attributes. Throws fxt::Error naming the file on failure
+// (missing, truncated, not an image).
+Image readExr(const std::filesystem::path& path);
+
+struct PngToneMap {
+  float exposure = 1.0f;  // linear scale before the curve, (0, inf)
+  bool clampToUnit = true;  // true: clamp to [0, 1]; false: Reinhard x / (1 + x)
+};
+
+// Writes three channels (or one, repeated) as 8-bit sRGB PNG. Non-finite values become
+// magenta so they cannot hide.
+void writePng(const Image& image, const std::vector<std::string>& channels,
+              const std::filesystem::path& path, const PngToneMap& toneMap = {});
+
+float linearToSrgb(float linear);
+float srgbToLinear(float encoded);
+
+}  // namespace fxt

@@ -1,0 +1,14 @@
+# groundtruth: Embree device and scene build (static and motion-blurred), primary rays and
+# the G-buffer; later the AO and motion-blur integrators and the ground-truth cache.
+add_library(fxtruth_groundtruth
+  embree_device.cpp
+  motion_steps.cpp
+  pinhole_camera.cpp
+  ray_scene.cpp
+  surface.cpp
+  gbuffer.cpp
+)
+add_library(fxtruth::groundtruth ALIAS fxtruth_groundtruth)
+target_link_libraries(fxtruth_groundtruth
+  PUBLIC fxtruth::scenes embree
+  PRIVATE TBB::tbb fxtruth_warnings)

@@ -1,0 +1,185 @@
+#include "groundtruth/ray_scene.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cstring>
+
+#include "core/error.h"
+#include "core/timer.h"
+
+namespace fxt {
+
+namespace {
+
+RTCQuaternionDecomposition toEmbree(const DecomposedTransform& d) {
+  RTCQuaternionDecomposition q;
+  rtcInitQuaternionDecomposition(&q);
+  const glm::dmat3& u = d.upper;
+  rtcQuaternionDecompositionSetScale(&q, static_cast<float>(u[0][0]), static_cast<float>(u[1][1]),
+                                     static_cast<float>(u[2][2]));
+  rtcQuaternionDecompositionSetSkew(&q, static_cast<float>(u[1][0]), static_cast<float>(u[2][0]),
+                                    static_cast<float>(u[2][1]));
+  rtcQuaternionDecompositionSetQuaternion(&q, static_cast<float>(d.rotation.w),
+                                          static_cast<float>(d.rotation.x),
+                                          static_cast<float>(d.rotation.y),
+                                          static_cast<float>(d.rotation.z));
+  rtcQuaternionDecompositionSetTranslation(&q, static_cast<float>(d.translation.x),
+                                           static_cast<float>(d.translation.y),
+                                           static_cast<float>(d.translation.z));
+  return q;
+}
+
+RTCScene buildMeshScene(RTCDevice device, const Mesh& mesh) {
+  RTCScene scene = rtcNewScene(device);
+  rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+  if (!vertices || !indices) {
+    rtcReleaseGeometry(geom);
+    rtcReleaseScene(scene);
+    return nullptr;
+  }
+  std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * sizeof(vec3));
+  std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * sizeof(uvec3));
+  rtcCommitGeometry(geom);
+  rtcAttachGeometryByID(scene, geom, 0);
+  rtcReleaseGeometry(geom);
+  rtcCommitScene(scene);
+  return scene;
+}
+
+void bounds(const Mesh& mesh, dvec3& lo, dvec3& hi) {
+  lo = dvec3(std::numeric_limits<double>::max());
+  hi = -lo;
+  for (const auto& p : mesh.positions) {
+    lo = glm::min(lo, dvec3(p));
+    hi = glm::max(hi, dvec3(p));
+  }
+}
+
+}  // namespace
+
+RayScene::RayScene(const Scene& scene, EmbreeDevice& device) : scene_(scene), device_(device) {
+  Stopwatch watch;
+  static_assert(sizeof(vec3) == 3 * sizeof(float) && sizeof(uvec3) == 3 * sizeof(unsigned));
+  for (const auto& mesh : scene.meshes) {
+    RTCScene s = buildMeshScene(device.handle(), mesh);
+    meshScenes_.push_back(s);
+    device.check(("building the BVH of mesh '" + mesh.name + "'").c_str());
+    FXT_CHECK(s != nullptr);
+  }
+  top_ = rtcNewScene(device.handle());
+  rtcSetSceneFlags(top_, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(top_, RTC_BUILD_QUALITY_HIGH);
+  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+    const Instance& inst = scene.instances[i];
+    const Mesh& mesh = scene.meshes[static_cast<std::size_t>(inst.mesh)];
+    dvec3 lo, hi;
+    bounds(mesh, lo, hi);
+    motion_.push_back(planMotionSteps(scene, inst.node, lo, hi));
+    const MotionSteps& steps = motion_.back();
+
+    RTCGeometry geom = rtcNewGeometry(device.handle(), RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(geom, meshScenes_[static_cast<std::size_t>(inst.mesh)]);
+    rtcSetGeometryTimeStepCount(geom, static_cast<unsigned>(steps.steps.size()));
+    if (steps.steps.size() == 1) {
+      // Static: the exact affine matrix, no decomposition round trip.
+      const glm::mat4 m(scene.worldTransform(inst.node, scene.shutter.center));
+      float xfm[12];
+      for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 3; ++r) xfm[c * 3 + r] = m[c][r];
+      rtcSetGeometryTransform(geom, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
+    } else {
+      for (std::size_t k = 0; k < steps.steps.size(); ++k) {
+        const RTCQuaternionDecomposition q = toEmbree(steps.steps[k]);
+        rtcSetGeometryTransformQuaternion(geom, static_cast<unsigned>(k), &q);
+      }
+      spdlog::debug("instance '{}': {} time steps (max deviation {:.3g} m)", inst.name,
+                    steps.steps.size(), steps.maxDeviation);
+    }
+    rtcCommitGeometry(geom);
+    rtcAttachGeometryByID(top_, geom, static_cast<unsigned>(i));
+    rtcReleaseGeometry(geom);
+  }
+  rtcCommitScene(top_);
+  device.check("building the scene BVH");
+  buildSeconds_ = watch.seconds();
+}
+
+RayScene::~RayScene() {
+  if (top_) rtcReleaseScene(top_);
+  for (RTCScene s : meshScenes_) rtcReleaseScene(s);
+}
+
+float RayScene::embreeTime(double frameTime) const {
+  const double open = scene_.shutter.open();
+  const double exposure = scene_.shutter.exposure;
+  if (!(exposure > 0.0)) return 0.5f;
+  return static_cast<float>(std::clamp((frameTime - open) / exposure, 0.0, 1.0));
+}
+
+dmat4 RayScene::instanceTransform(int instance, double frameTime) const {
+  const MotionSteps& m = motion(instance);
+  if (m.steps.size() == 1) {
+    return scene_.worldTransform(scene_.instances[static_cast<std::size_t>(instance)].node,
+                                 scene_.shutter.center);
+  }
+  return m.at(frameTime);
+}
+
+std::optional<RayHit> RayScene::intersect(const dvec3& origin, const dvec3& direction,
+                                          double frameTime, float tnear, float tfar) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh;
+  rh.ray.org_x = static_cast<float>(origin.x);
+  rh.ray.org_y = static_cast<float>(origin.y);
+  rh.ray.org_z = static_cast<float>(origin.z);
+  rh.ray.dir_x = static_cast<float>(direction.x);
+  rh.ray.dir_y = static_cast<float>(direction.y);
+  rh.ray.dir_z = static_cast<float>(direction.z);
+  rh.ray.tnear = tnear;
+  rh.ray.tfar = tfar;
+  rh.ray.time = embreeTime(frameTime);
+  rh.ray.mask = ~0u;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(top_, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  RayHit hit;
+  hit.distance = rh.ray.tfar;
+  hit.instance = static_cast<int>(rh.hit.instID[0]);
+  hit.primitive = static_cast<int>(rh.hit.primID);
+  hit.u = rh.hit.u;
+  hit.v = rh.hit.v;
+  return hit;
+}
+
+bool RayScene::occluded(const dvec3& origin, const dvec3& direction, double frameTime, float tnear,
+                        float tfar) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRay ray;
+  ray.org_x = static_cast<float>(origin.x);
+  ray.org_y = static_cast<float>(origin.y);
+  ray.org_z = static_cast<float>(origin.z);
+  ray.dir_x = static_cast<float>(direction.x);
+  ray.dir_y = static_cast<float>(direction.y);
+  ray.dir_z = static_cast<float>(direction.z);
+  ray.tnear = tnear;
+  ray.tfar = tfar;
+  ray.time = embreeTime(frameTime);
+  ray.mask = ~0u;
+  ray.id = 0;
+  ray.flags = 0;
+  rtcOccluded1(top_, &context, &ray);
+  return ray.tfar < 0.0f;  // Embree sets tfar to -inf on a hit
+}
+
+}  // namespace fxt

@@ -1,0 +1,26 @@
+// What a ray hit is: the surface point in world and object space, the one normal every
+// consumer uses (geometric, facing the ray), texture coordinates, and the deterministic
+// shading of that point. Shared by the G-buffer and the ground-truth integrators.
+#pragma once
+
+#include "core/math.h"
+#include "groundtruth/ray_scene.h"
+
+namespace fxt {
+
+struct SurfacePoint {
+  dvec3 position;        // world space, from barycentrics on the transformed triangle
+  dvec3 objectPosition;  // the same point in the instance's object space
+  dvec3 normal;          // unit geometric normal, on the side the ray came from
+  vec2 uv{0.0f};
+  int instance = -1;
+  int primitive = -1;
+};
+
+SurfacePoint evaluateSurface(const RayScene& rays, const RayHit& hit, const dvec3& rayDirection,
+                             double frameTime);
+
+// base color (factor x texture) * (ambient + strength * max(n.l, 0)); no shadows.
+vec3 shade(const Scene& scene, const SurfacePoint& point);
+
+}  // namespace fxt

@@ -1,0 +1,19 @@
+# Tests: one GoogleTest executable per module, each test discovered into CTest.
+include(GoogleTest)
+
+function(fxtruth_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main fxtruth_warnings)
+  target_compile_definitions(${name} PRIVATE FXTRUTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+fxtruth_test(core_tests
+  SOURCES core/image_test.cpp core/image_io_test.cpp core/progress_test.cpp
+  LIBS fxtruth::core)
+
+fxtruth_test(scenes_tests
+  SOURCES scenes/transform_track_test.cpp scenes/gltf_loader_test.cpp
+  LIBS fxtruth::scenes nlohmann_json::nlohmann_json)

@@ -1,0 +1,97 @@
+#include "core/image_io.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "core/error.h"
+#include "core/math.h"
+#include "support/temp_dir.h"
+
+namespace fxt {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(ExrIo, RoundTripsNamedChannelsBitExactAndMetadata) {
+  testing::TempDir dir;
+  Image image(5, 3);
+  auto z = image.addChannel("gbuffer.Z");
+  auto v = image.addChannel("velocity.X");
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    z[i] = 1.0f / static_cast<float>(i + 3);  // not representable in half: must stay float
+    v[i] = -0.125f * static_cast<float>(i);
+  }
+  z[4] = kInfinity;  // sky depth survives the file
+  image.metadata()["scene"] = "floor-wall";
+  image.metadata()["seed"] = "1234";
+  const auto path = dir / "sub/folder/g.exr";
+  writeExr(image, path);
+
+  Image back = readExr(path);
+  ASSERT_EQ(back.width(), 5);
+  ASSERT_EQ(back.height(), 3);
+  ASSERT_TRUE(back.hasChannel("gbuffer.Z"));
+  ASSERT_TRUE(back.hasChannel("velocity.X"));
+  for (int y = 0; y < 3; ++y) {
+    for (int x = 0; x < 5; ++x) {
+      EXPECT_EQ(back.at("gbuffer.Z", x, y), image.at("gbuffer.Z", x, y));
+      EXPECT_EQ(back.at("velocity.X", x, y), image.at("velocity.X", x, y));
+    }
+  }
+  EXPECT_EQ(back.metadata().at("scene"), "floor-wall");
+  EXPECT_EQ(back.metadata().at("seed"), "1234");
+  // No temporary file is left beside the result.
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(path.parent_path())) {
+    (void)e;
+    ++files;
+  }
+  EXPECT_EQ(files, 1);
+}
+
+TEST(ExrIo, MissingAndTruncatedFilesNameTheFile) {
+  testing::TempDir dir;
+  try {
+    (void)readExr(dir / "nope.exr");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("nope.exr"));
+  }
+  Image image(64, 64);
+  image.addChannel("ao.V", 0.5f);
+  const auto path = dir / "cut.exr";
+  writeExr(image, path);
+  const auto size = std::filesystem::file_size(path);
+  std::filesystem::resize_file(path, size / 2);
+  try {
+    (void)readExr(path);
+    FAIL() << "a truncated EXR must not read";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cut.exr"));
+  }
+}
+
+TEST(PngIo, WritesSrgbAndMarksNonFinite) {
+  testing::TempDir dir;
+  Image image(2, 1);
+  auto r = image.addChannel("color.R");
+  image.addChannel("color.G");
+  image.addChannel("color.B");
+  r[1] = NAN;
+  const auto path = dir / "p.png";
+  writePng(image, {"color.R", "color.G", "color.B"}, path);
+  EXPECT_TRUE(std::filesystem::exists(path));
+  EXPECT_THROW(writePng(image, {"color.R", "color.G"}, path), Error);
+}
+
+TEST(Srgb, TransferFunctionRoundTripsAndHitsKnownValues) {
+  EXPECT_NEAR(linearToSrgb(0.5f), 0.735357f, 1e-5f);
+  EXPECT_NEAR(srgbToLinear(0.5f), 0.214041f, 1e-5f);
+  for (float x = 0.0f; x <= 1.0f; x += 0.01f) EXPECT_NEAR(srgbToLinear(linearToSrgb(x)), x, 1e-5f);
+}
+
+}  // namespace
+}  // namespace fxt

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Installs fxtruth's Debian 12 packages (when missing), then configures and builds with Ninja.
+# Used by both README commands; a quick no-op when everything is already there.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config git
+  libembree-dev
+  libopenimageio-dev openimageio-tools libopencv-core-dev
+  libopenexr-dev
+  libglm-dev
+  libvulkan-dev mesa-vulkan-drivers vulkan-tools
+  glslang-dev glslang-tools
+  libtinygltf-dev libstb-dev
+  libcli11-dev nlohmann-json3-dev libtbb-dev libfmt-dev libspdlog-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  if [[ $(id -u) -ne 0 ]]; then
+    echo "bootstrap: missing Debian packages (run as root to install): ${missing[*]}" >&2
+    exit 1
+  fi
+  echo "bootstrap: installing ${#missing[@]} Debian packages: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q
+  apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+preset="${FXTRUTH_PRESET:-release}"
+if [[ ! -f "build/$preset/build.ninja" ]]; then
+  cmake --preset "$preset"
+fi
+cmake --build --preset "$preset" -j "${FXTRUTH_JOBS:-2}"

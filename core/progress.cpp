@@ -23,8 +23,11 @@ std::string formatDuration(double seconds) {
   return fmt::format("{}h{:02}m", s / 3600, (s % 3600) / 60);
 }
 
-Progress::Progress(std::string label, std::uint64_t total, Style style)
-    : label_(std::move(label)), total_(std::max<std::uint64_t>(total, 1)), style_(style) {
+Progress::Progress(std::string label, std::uint64_t total, Style style, double lineInterval)
+    : label_(std::move(label)),
+      total_(std::max<std::uint64_t>(total, 1)),
+      style_(style),
+      lineInterval_(lineInterval) {
   if (style_ == Style::Auto) {
     style_ = gQuiet ? Style::Silent : (::isatty(::fileno(stderr)) ? Style::Bar : Style::Lines);
   }
@@ -67,8 +70,9 @@ void Progress::report(std::uint64_t done, bool final) {
   }
   // Lines: one per 10%, and the final one with the time taken.
   const int decile = static_cast<int>(fraction * 10.0);
-  if (!final && decile == lastDecile_) return;
+  if (!final && (decile == lastDecile_ || elapsed - lastPrint_ < lineInterval_)) return;
   lastDecile_ = decile;
+  lastPrint_ = elapsed;
   if (final) {
     std::fprintf(stderr, "%s: done in %s\n", label_.c_str(), formatDuration(elapsed).c_str());
   } else if (decile > 0) {

@@ -1,5 +1,5 @@
-// Progress of long work: a bar with ETA when stderr is a terminal, plain lines (every 10%)
-// otherwise, so CI logs stay readable. advance() is thread-safe and cheap.
+// Progress of long work: a bar with ETA when stderr is a terminal, plain lines otherwise (at
+// each 10%, at most one per `lineInterval` seconds, so CI logs stay short). advance() is thread-safe and cheap.
 #pragma once
 
 #include <atomic>
@@ -15,7 +15,8 @@ class Progress {
  public:
   enum class Style { Auto, Bar, Lines, Silent };
 
-  Progress(std::string label, std::uint64_t total, Style style = Style::Auto);
+  Progress(std::string label, std::uint64_t total, Style style = Style::Auto,
+           double lineInterval = 5.0);
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
   ~Progress();  // finishes the line if finish() was not called
@@ -36,7 +37,8 @@ class Progress {
   std::atomic<std::uint64_t> done_{0};
   std::mutex printMutex_;
   Stopwatch watch_;
-  double lastPrint_ = -1.0;
+  double lineInterval_;
+  double lastPrint_ = 0.0;
   int lastDecile_ = -1;
   bool finished_ = false;
 };

@@ -67,7 +67,7 @@ Image renderGBuffer(const RayScene& rays, GBufferStats* stats) {
                               cameraOpen.projectDirection(ray.direction));
           }
         } else {
-          const SurfacePoint s = evaluateSurface(rays, *hit, ray.direction, tc);
+          const SurfacePoint s = evaluateSurface(rays, *hit, ray.origin, ray.direction, tc);
           const vec3 color = shade(scene, s);
           for (int c = 0; c < 3; ++c) {
             planes.color[c][i] = color[c];

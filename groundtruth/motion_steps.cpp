@@ -119,10 +119,10 @@ MotionSteps planMotionSteps(const Scene& scene, int node, dvec3 boxMin, dvec3 bo
     }
     if (plan.maxDeviation <= tolerance) break;
     if (2 * count - 1 > options.maxSteps) {
-      spdlog::warn("node '{}': motion not followed within {:.3g} m after {} time steps "
-                   "(deviation {:.3g} m; a step key inside the shutter?)",
-                   scene.nodes[static_cast<std::size_t>(node)].name, tolerance, count,
-                   plan.maxDeviation);
+      spdlog::warn("node '{}': Embree's interpolation stays {:.3g} m off the true motion after "
+                   "{} time steps (tolerance {:.3g} m): a step key or a fast orbit in the shutter",
+                   scene.nodes[static_cast<std::size_t>(node)].name, plan.maxDeviation, count,
+                   tolerance);
       break;
     }
   }

@@ -37,7 +37,7 @@ struct MotionSteps {
 
 struct MotionStepOptions {
   double relativeTolerance = 1e-4;  // of the object's world bounding-box diagonal
-  int maxSteps = 257;
+  int maxSteps = 129;  // Embree's limit (RTC_MAX_TIME_STEP_COUNT)
 };
 
 // `objectBoxMin/Max` bound the geometry in the node's object space; the deviation is measured

@@ -86,9 +86,11 @@ RayScene::RayScene(const Scene& scene, EmbreeDevice& device) : scene_(scene), de
     RTCGeometry geom = rtcNewGeometry(device.handle(), RTC_GEOMETRY_TYPE_INSTANCE);
     rtcSetGeometryInstancedScene(geom, meshScenes_[static_cast<std::size_t>(inst.mesh)]);
     rtcSetGeometryTimeStepCount(geom, static_cast<unsigned>(steps.steps.size()));
+    const dmat4 center = scene.worldTransform(inst.node, scene.shutter.center);
+    centerFrames_.push_back({center, glm::inverse(center)});
     if (steps.steps.size() == 1) {
       // Static: the exact affine matrix, no decomposition round trip.
-      const glm::mat4 m(scene.worldTransform(inst.node, scene.shutter.center));
+      const glm::mat4 m(center);
       float xfm[12];
       for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 3; ++r) xfm[c * 3 + r] = m[c][r];
@@ -122,13 +124,13 @@ float RayScene::embreeTime(double frameTime) const {
   return static_cast<float>(std::clamp((frameTime - open) / exposure, 0.0, 1.0));
 }
 
-dmat4 RayScene::instanceTransform(int instance, double frameTime) const {
+RayScene::InstanceFrame RayScene::instanceFrame(int instance, double frameTime) const {
   const MotionSteps& m = motion(instance);
-  if (m.steps.size() == 1) {
-    return scene_.worldTransform(scene_.instances[static_cast<std::size_t>(instance)].node,
-                                 scene_.shutter.center);
+  if (m.steps.size() == 1 || frameTime == scene_.shutter.center) {
+    return centerFrames_[static_cast<std::size_t>(instance)];
   }
-  return m.at(frameTime);
+  const dmat4 toWorld = m.at(frameTime);
+  return {toWorld, glm::inverse(toWorld)};
 }
 
 std::optional<RayHit> RayScene::intersect(const dvec3& origin, const dvec3& direction,

@@ -35,8 +35,13 @@ class RayScene {
   [[nodiscard]] bool occluded(const dvec3& origin, const dvec3& direction, double frameTime,
                               float tnear, float tfar) const;
 
-  // The object-to-world transform Embree uses for `instance` at frame time t.
-  [[nodiscard]] dmat4 instanceTransform(int instance, double frameTime) const;
+  // The object-to-world transform Embree uses for `instance` at frame time t, and its inverse
+  // (cached at the shutter center and for static instances: this is on every hit's path).
+  struct InstanceFrame {
+    dmat4 toWorld;
+    dmat4 toObject;
+  };
+  [[nodiscard]] InstanceFrame instanceFrame(int instance, double frameTime) const;
   [[nodiscard]] const MotionSteps& motion(int instance) const {
     return motion_[static_cast<std::size_t>(instance)];
   }
@@ -50,6 +55,7 @@ class RayScene {
   EmbreeDevice& device_;
   std::vector<RTCScene> meshScenes_;
   std::vector<MotionSteps> motion_;
+  std::vector<InstanceFrame> centerFrames_;  // at the shutter center, for every instance
   RTCScene top_ = nullptr;
   double buildSeconds_ = 0.0;
 };

@@ -2,10 +2,12 @@
 
 #include "core/error.h"
 
+#include <cmath>
+
 namespace fxt {
 
-SurfacePoint evaluateSurface(const RayScene& rays, const RayHit& hit, const dvec3& rayDirection,
-                             double frameTime) {
+SurfacePoint evaluateSurface(const RayScene& rays, const RayHit& hit, const dvec3& rayOrigin,
+                             const dvec3& rayDirection, double frameTime) {
   const Scene& scene = rays.scene();
   const Instance& inst = scene.instances[static_cast<std::size_t>(hit.instance)];
   const Mesh& mesh = scene.meshes[static_cast<std::size_t>(inst.mesh)];
@@ -16,15 +18,23 @@ SurfacePoint evaluateSurface(const RayScene& rays, const RayHit& hit, const dvec
   SurfacePoint s;
   s.instance = hit.instance;
   s.primitive = hit.primitive;
-  s.objectPosition = w * p0 + u * p1 + v * p2;
-  const dmat4 m = rays.instanceTransform(hit.instance, frameTime);
+  const auto frame = rays.instanceFrame(hit.instance, frameTime);
+  const dmat4& m = frame.toWorld;
   const dvec3 w0(m * dvec4(p0, 1.0)), w1(m * dvec4(p1, 1.0)), w2(m * dvec4(p2, 1.0));
-  s.position = w * w0 + u * w1 + v * w2;
   const dvec3 n = glm::cross(w1 - w0, w2 - w0);
   const double len = glm::length(n);
   FXT_CHECK_MSG(len > 0.0, "zero-area triangle {} of '{}' reached the tracer", hit.primitive, mesh.name);
   s.normal = n / len;
-  if (glm::dot(s.normal, rayDirection) > 0.0) s.normal = -s.normal;
+  const double cosine = glm::dot(s.normal, rayDirection);
+  if (cosine > 0.0) s.normal = -s.normal;
+  if (std::abs(cosine) > 1e-9) {
+    const double t = glm::dot(s.normal, w0 - rayOrigin) / glm::dot(s.normal, rayDirection);
+    s.position = rayOrigin + t * rayDirection;
+    s.objectPosition = dvec3(frame.toObject * dvec4(s.position, 1.0));
+  } else {  // a ray along the plane: the barycentric point is all there is
+    s.objectPosition = w * p0 + u * p1 + v * p2;
+    s.position = w * w0 + u * w1 + v * w2;
+  }
   if (!mesh.uvs.empty()) {
     s.uv = static_cast<float>(w) * mesh.uvs[tri.x] + static_cast<float>(u) * mesh.uvs[tri.y] +
            static_cast<float>(v) * mesh.uvs[tri.z];

@@ -9,7 +9,7 @@
 namespace fxt {
 
 struct SurfacePoint {
-  dvec3 position;        // world space, from barycentrics on the transformed triangle
+  dvec3 position;        // world space, the ray re-intersected with the triangle's plane in double
   dvec3 objectPosition;  // the same point in the instance's object space
   dvec3 normal;          // unit geometric normal, on the side the ray came from
   vec2 uv{0.0f};
@@ -17,8 +17,10 @@ struct SurfacePoint {
   int primitive = -1;
 };
 
-SurfacePoint evaluateSurface(const RayScene& rays, const RayHit& hit, const dvec3& rayDirection,
-                             double frameTime);
+// `ray` is the one that produced `hit`. Embree's float barycentrics place points on large
+// triangles millimeters off; the position is recomputed in double from the ray and the plane.
+SurfacePoint evaluateSurface(const RayScene& rays, const RayHit& hit, const dvec3& rayOrigin,
+                             const dvec3& rayDirection, double frameTime);
 
 // base color (factor x texture) * (ambient + strength * max(n.l, 0)); no shadows.
 vec3 shade(const Scene& scene, const SurfacePoint& point);

@@ -15,5 +15,15 @@ fxtruth_test(core_tests
   LIBS fxtruth::core)
 
 fxtruth_test(scenes_tests
-  SOURCES scenes/transform_track_test.cpp scenes/gltf_loader_test.cpp
+  SOURCES scenes/transform_track_test.cpp scenes/gltf_loader_test.cpp scenes/manifest_loader_test.cpp
   LIBS fxtruth::scenes nlohmann_json::nlohmann_json)
+
+fxtruth_test(groundtruth_tests
+  SOURCES groundtruth/gbuffer_test.cpp groundtruth/motion_steps_test.cpp
+  LIBS fxtruth::groundtruth TBB::tbb)
+
+fxtruth_test(app_tests
+  SOURCES app/cli_test.cpp
+  LIBS fxtruth::core)
+target_compile_definitions(app_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
+add_dependencies(app_tests fxtruth)

@@ -11,13 +11,24 @@ namespace {
 TEST(Progress, LinesStylePrintsDecilesAndDone) {
   ::testing::internal::CaptureStderr();
   {
-    Progress progress("gbuffer", 100, Progress::Style::Lines);
+    Progress progress("gbuffer", 100, Progress::Style::Lines, /*lineInterval=*/0.0);
     for (int i = 0; i < 100; ++i) progress.advance();
   }
   const std::string out = ::testing::internal::GetCapturedStderr();
   EXPECT_NE(out.find("gbuffer: 50%"), std::string::npos) << out;
   EXPECT_NE(out.find("gbuffer: done in"), std::string::npos) << out;
   EXPECT_EQ(out.find('\r'), std::string::npos) << "no carriage returns in CI logs";
+}
+
+TEST(Progress, LinesStyleStaysQuietForShortWork) {
+  ::testing::internal::CaptureStderr();
+  {
+    Progress progress("quick", 100, Progress::Style::Lines);  // default 5 s between lines
+    for (int i = 0; i < 100; ++i) progress.advance();
+  }
+  const std::string out = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(out.find("quick: 50%"), std::string::npos) << out;
+  EXPECT_NE(out.find("quick: done in"), std::string::npos) << out;
 }
 
 TEST(Progress, ConcurrentAdvanceCountsEveryUnit) {

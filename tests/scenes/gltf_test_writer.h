@@ -66,7 +66,8 @@ inline void appendU32(std::string& out, std::uint32_t v) {  // little-endian
 }
 
 inline void writeFile(const std::filesystem::path& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(path, std::ios::binary)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
 // A .glb container (glTF 2.0 spec, section 4.4): 12-byte header, JSON chunk padded with spaces,
@@ -178,8 +179,8 @@ class GltfWriter {
   int addData(const std::vector<T>& values, int componentType, const std::string& type,
               int components, bool normalized = false) {
     const int view = addBufferView(bytesOf(values));
-    return addAccessor(view, componentType, type, values.size() / static_cast<std::size_t>(components),
-                       0, normalized);
+    const std::size_t count = values.size() / static_cast<std::size_t>(components);
+    return addAccessor(view, componentType, type, count, 0, normalized);
   }
 
   int addPositions(const std::vector<float>& xyz) { return addData(xyz, kFloat, "VEC3", 3); }

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   fxt::app::VerbRun run;
   fxt::app::addScenesVerb(app, run);
   fxt::app::addGBufferVerb(app, run);
+  fxt::app::addTruthVerb(app, run);
 
   try {
     app.parse(argc, argv);

@@ -19,5 +19,6 @@ struct GlobalOptions {
 
 void addScenesVerb(CLI::App& app, VerbRun& run);
 void addGBufferVerb(CLI::App& app, VerbRun& run);
+void addTruthVerb(CLI::App& app, VerbRun& run);
 
 }  // namespace fxt::app

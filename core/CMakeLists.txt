@@ -4,6 +4,8 @@ add_library(fxtruth_core
   image.cpp
   image_io.cpp
   progress.cpp
+  sampling.cpp
+  content_hash.cpp
 )
 add_library(fxtruth::core ALIAS fxtruth_core)
 target_include_directories(fxtruth_core PUBLIC ${PROJECT_SOURCE_DIR})

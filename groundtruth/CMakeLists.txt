@@ -7,6 +7,11 @@ add_library(fxtruth_groundtruth
   ray_scene.cpp
   surface.cpp
   gbuffer.cpp
+  ao_settings.cpp
+  ao_integrator.cpp
+  gt_cache.cpp
+  heightfield_ao.cpp
+  ao_truth.cpp
 )
 add_library(fxtruth::groundtruth ALIAS fxtruth_groundtruth)
 target_link_libraries(fxtruth_groundtruth

@@ -9,6 +9,7 @@ add_library(fxtruth_scenes
   manifest_loader.cpp
   procedural_shapes.cpp
   scene_library.cpp
+  scene_hash.cpp
 )
 add_library(fxtruth::scenes ALIAS fxtruth_scenes)
 target_link_libraries(fxtruth_scenes

@@ -11,7 +11,7 @@ function(fxtruth_test name)
 endfunction()
 
 fxtruth_test(core_tests
-  SOURCES core/image_test.cpp core/image_io_test.cpp core/progress_test.cpp
+  SOURCES core/image_test.cpp core/image_io_test.cpp core/progress_test.cpp core/sampling_test.cpp
   LIBS fxtruth::core)
 
 fxtruth_test(scenes_tests
@@ -20,6 +20,8 @@ fxtruth_test(scenes_tests
 
 fxtruth_test(groundtruth_tests
   SOURCES groundtruth/gbuffer_test.cpp groundtruth/motion_steps_test.cpp
+          groundtruth/ao_integrator_test.cpp groundtruth/ao_estimator_test.cpp
+          groundtruth/gt_cache_test.cpp
   LIBS fxtruth::groundtruth TBB::tbb)
 
 fxtruth_test(app_tests

@@ -1,0 +1,30 @@
+// AO ground truth as a cached job: the cache key of each radius's image, and compute-or-load
+// for the ray-traced truth and the height-field reference.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "groundtruth/ao_integrator.h"
+#include "groundtruth/gt_cache.h"
+
+namespace fxt {
+
+enum class AoReference { RayTraced, HeightField };
+
+// Hashes the scene's content, the settings (every radius of the trace: adaptive stopping
+// looks at all of them), the radius index, the reference kind and the GT code version.
+std::string aoTruthKey(const Scene& scene, const AoSettings& settings, std::size_t radiusIndex,
+                       AoReference reference);
+
+struct AoTruth {
+  AoResult result;
+  bool fromCache = false;
+};
+
+// Loads every radius from `cache` if all are there; otherwise computes and stores them.
+// `cache` may be null (compute only).
+AoTruth computeAoTruth(const RayScene& rays, const AoSettings& settings, AoReference reference,
+                       const GroundTruthCache* cache);
+
+}  // namespace fxt

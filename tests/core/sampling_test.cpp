@@ -1,0 +1,112 @@
+#include "core/sampling.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <vector>
+
+namespace fxt {
+namespace {
+
+// Every elementary interval of area 2^-m (2^a x 2^(m-a) cells) holds exactly one of the
+// first 2^m points: the (0, m, 2)-net property of Sobol dimensions 0 and 1.
+template <typename Point>
+void expectNet(int m, Point point) {
+  const int n = 1 << m;
+  for (int a = 0; a <= m; ++a) {
+    std::vector<int> counts(static_cast<std::size_t>(n), 0);
+    for (int i = 0; i < n; ++i) {
+      const dvec2 p = point(static_cast<std::uint32_t>(i));
+      const int cx = static_cast<int>(p.x * (1 << a));
+      const int cy = static_cast<int>(p.y * (1 << (m - a)));
+      ++counts[static_cast<std::size_t>(cx * (1 << (m - a)) + cy)];
+    }
+    for (int c : counts) ASSERT_EQ(c, 1) << "m=" << m << " a=" << a;
+  }
+}
+
+TEST(Sobol, FirstTwoDimensionsAreKnownValues) {
+  const double kScale = 1.0 / 4294967296.0;
+  const double d0[] = {0.0, 0.5, 0.25, 0.75, 0.125};
+  const double d1[] = {0.0, 0.5, 0.75, 0.25, 0.625};  // natural (not Gray-code) order
+  for (std::uint32_t i = 0; i < 5; ++i) {
+    EXPECT_EQ(sobolBits(i, 0) * kScale, d0[i]) << i;
+    EXPECT_EQ(sobolBits(i, 1) * kScale, d1[i]) << i;
+  }
+}
+
+TEST(Sobol, EveryDimensionStratifiesAndPairsFormNets) {
+  const double kScale = 1.0 / 4294967296.0;
+  for (int d = 0; d < kSobolDimensions; ++d) {
+    std::set<std::uint32_t> cells;
+    for (std::uint32_t i = 0; i < 256; ++i) cells.insert(sobolBits(i, d) >> 24);
+    EXPECT_EQ(cells.size(), 256u) << "dimension " << d;
+  }
+  expectNet(8, [&](std::uint32_t i) { return dvec2(sobolBits(i, 0) * kScale, sobolBits(i, 1) * kScale); });
+}
+
+TEST(OwenSobol, ScramblingKeepsTheNetAndChangesThePoints) {
+  for (std::uint32_t seed : {1u, 77u, 123456u}) {
+    const OwenSobolSequence seq(seed);
+    expectNet(8, [&](std::uint32_t i) { return seq.sample2(i); });
+  }
+  const OwenSobolSequence a(1), b(2);
+  int same = 0;
+  for (std::uint32_t i = 0; i < 64; ++i) same += a.sample(i, 0) == b.sample(i, 0);
+  EXPECT_LT(same, 3);
+}
+
+TEST(OwenSobol, IsUnbiasedOverScrambles) {
+  // The mean of x*y over one scrambled 16-point net, averaged over many seeds, is 1/4.
+  double sum = 0.0;
+  const int seeds = 4000;
+  for (int s = 0; s < seeds; ++s) {
+    const OwenSobolSequence seq(static_cast<std::uint32_t>(s));
+    double m = 0.0;
+    for (std::uint32_t i = 0; i < 16; ++i) {
+      const dvec2 p = seq.sample2(i);
+      m += p.x * p.y;
+    }
+    sum += m / 16.0;
+  }
+  EXPECT_NEAR(sum / seeds, 0.25, 2e-3);
+}
+
+TEST(RandomSequence, IsUniformAndDeterministic) {
+  const RandomSequence r(9);
+  double mean = 0.0;
+  for (std::uint32_t i = 0; i < 100000; ++i) mean += r.sample(i, 0);
+  EXPECT_NEAR(mean / 100000, 0.5, 3e-3);
+  EXPECT_EQ(r.sample(17, 1), RandomSequence(9).sample(17, 1));
+}
+
+TEST(Hemisphere, CosineSamplesHaveTheRightMoments) {
+  // E[cos] under pdf cos/pi is 2/3; under the uniform pdf 1/(2 pi) it is 1/2.
+  const OwenSobolSequence seq(3);
+  double cosMean = 0.0, uniMean = 0.0;
+  const int n = 1 << 14;
+  for (int i = 0; i < n; ++i) {
+    const dvec2 u = seq.sample2(static_cast<std::uint32_t>(i));
+    const dvec3 c = cosineHemisphere(u);
+    EXPECT_NEAR(glm::length(c), 1.0, 1e-12);
+    cosMean += c.z;
+    uniMean += uniformHemisphere(u).z;
+  }
+  EXPECT_NEAR(cosMean / n, 2.0 / 3.0, 1e-4);
+  EXPECT_NEAR(uniMean / n, 0.5, 1e-4);
+}
+
+TEST(Basis, IsOrthonormalWithNormalAsZ) {
+  for (const dvec3 n : {dvec3(0, 0, 1), dvec3(0, 0, -1), glm::normalize(dvec3(1, 2, 3)),
+                        glm::normalize(dvec3(-1e-9, 1, 0))}) {
+    const glm::dmat3 b = basisAround(n);
+    EXPECT_NEAR(glm::dot(b[0], b[1]), 0.0, 1e-12);
+    EXPECT_NEAR(glm::dot(b[0], n), 0.0, 1e-12);
+    EXPECT_NEAR(glm::length(b[0]), 1.0, 1e-12);
+    EXPECT_NEAR(glm::length(b[1]), 1.0, 1e-12);
+    EXPECT_EQ(b[2], n);
+  }
+}
+
+}  // namespace
+}  // namespace fxt

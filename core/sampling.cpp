@@ -60,12 +60,46 @@ DirectionTable makeDirections() {
 
 const DirectionTable kDirections = makeDirections();
 
+// The generator matrix applied a byte at a time: x = T[0][b0] ^ T[1][b1] ^ T[2][b2] ^ T[3][b3].
+// Scrambled indices use all 32 bits, so a bit loop would always run 32 times.
+using ByteTables = std::array<std::array<std::array<std::uint32_t, 256>, 4>, kSobolDimensions>;
+
+ByteTables makeByteTables() {
+  ByteTables t{};
+  for (int d = 0; d < kSobolDimensions; ++d) {
+    for (int byte = 0; byte < 4; ++byte) {
+      for (std::uint32_t value = 0; value < 256; ++value) {
+        std::uint32_t x = 0;
+        for (int bit = 0; bit < 8; ++bit) {
+          if (value & (1u << bit)) x ^= kDirections[static_cast<std::size_t>(d)][static_cast<std::size_t>(byte * 8 + bit)];
+        }
+        t[static_cast<std::size_t>(d)][static_cast<std::size_t>(byte)][value] = x;
+      }
+    }
+  }
+  return t;
+}
+
+const ByteTables kByteTables = makeByteTables();
+
+constexpr std::array<std::uint8_t, 256> makeByteReversal() {
+  std::array<std::uint8_t, 256> r{};
+  for (unsigned v = 0; v < 256; ++v) {
+    unsigned x = 0;
+    for (int b = 0; b < 8; ++b) x |= ((v >> b) & 1u) << (7 - b);
+    r[v] = static_cast<std::uint8_t>(x);
+  }
+  return r;
+}
+constexpr auto kByteReversal = makeByteReversal();
+
+// Reverse each byte by table, then the byte order: on the hot path of every sample.
 std::uint32_t reverseBits(std::uint32_t x) {
-  x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
-  x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
-  x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
-  x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
-  return (x >> 16) | (x << 16);
+  const std::uint32_t bytes = static_cast<std::uint32_t>(kByteReversal[x & 0xffu]) |
+                              static_cast<std::uint32_t>(kByteReversal[(x >> 8) & 0xffu]) << 8 |
+                              static_cast<std::uint32_t>(kByteReversal[(x >> 16) & 0xffu]) << 16 |
+                              static_cast<std::uint32_t>(kByteReversal[x >> 24]) << 24;
+  return __builtin_bswap32(bytes);
 }
 
 // Burley's hash-based Laine-Karras permutation (the improved constants of the paper's
@@ -86,12 +120,9 @@ constexpr double kToUnit = 1.0 / 4294967296.0;  // 2^-32
 
 std::uint32_t sobolBits(std::uint32_t index, int dim) {
   FXT_CHECK(dim >= 0 && dim < kSobolDimensions);
-  std::uint32_t x = 0;
-  const auto& dir = kDirections[static_cast<std::size_t>(dim)];
-  for (int bit = 0; index != 0; index >>= 1, ++bit) {
-    if (index & 1u) x ^= dir[static_cast<std::size_t>(bit)];
-  }
-  return x;
+  const auto& t = kByteTables[static_cast<std::size_t>(dim)];
+  return t[0][index & 0xffu] ^ t[1][(index >> 8) & 0xffu] ^ t[2][(index >> 16) & 0xffu] ^
+         t[3][index >> 24];
 }
 
 std::uint32_t owenScramble(std::uint32_t bits, std::uint32_t seed) {
@@ -110,17 +141,26 @@ double RandomSequence::sample(std::uint32_t index, int dim) const {
   return h * kToUnit;
 }
 
+namespace {
+// The azimuth in float: a 1e-7 direction error is below what Embree's float rays resolve,
+// and sincosf costs a third of the double version on the hot path.
+dvec2 unitCircle(double u) {
+  const float phi = static_cast<float>(2.0 * kPi * u);
+  return {std::cos(phi), std::sin(phi)};
+}
+}  // namespace
+
 dvec3 cosineHemisphere(dvec2 u) {
   const double r = std::sqrt(u.x);
-  const double phi = 2.0 * kPi * u.y;
-  return {r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0, 1.0 - u.x))};
+  const dvec2 c = unitCircle(u.y);
+  return {r * c.x, r * c.y, std::sqrt(std::max(0.0, 1.0 - u.x))};
 }
 
 dvec3 uniformHemisphere(dvec2 u) {
   const double z = u.x;
   const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-  const double phi = 2.0 * kPi * u.y;
-  return {r * std::cos(phi), r * std::sin(phi), z};
+  const dvec2 c = unitCircle(u.y);
+  return {r * c.x, r * c.y, z};
 }
 
 glm::dmat3 basisAround(const dvec3& n) {

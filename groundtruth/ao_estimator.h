@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/math.h"
@@ -28,16 +29,20 @@ inline double aoContribution(AoWeighting weighting, double d, double r) {
   return d >= r ? 1.0 : 0.0;
 }
 
-// `hitDistance(direction, maxDistance)` returns the distance of the first hit along the unit
-// direction, or +inf if there is none within maxDistance. `basis` has the normal as z.
-template <typename HitDistance>
+// `hitDistances(directions, maxDistance, distances)` fills, for each unit direction, the
+// distance of the first hit, or +inf if there is none within maxDistance. It gets a whole
+// round of directions at once, so a ray tracer can trace them as packets. `basis` has the
+// normal as z.
+template <typename HitDistances>
 AoEstimate estimateAo(const AoSettings& s, std::uint32_t pointSeed, const glm::dmat3& basis,
-                      HitDistance&& hitDistance) {
+                      HitDistances&& hitDistances) {
   const auto radii = s.radii.size();
   const auto replicates = static_cast<std::size_t>(s.replicates);
   const double rmax = *std::max_element(s.radii.begin(), s.radii.end());
   const bool cosine = s.weighting != AoWeighting::Uniform;
   std::vector<double> sums(replicates * radii, 0.0);
+  std::vector<dvec3> directions;
+  std::vector<double> distances;
   AoEstimate e;
   e.visibility.assign(radii, 0.0);
   e.stderr.assign(radii, 0.0);
@@ -46,6 +51,9 @@ AoEstimate estimateAo(const AoSettings& s, std::uint32_t pointSeed, const glm::d
   int done = 0;
   int target = std::min(perReplicateMax, (s.minSamples + s.replicates - 1) / s.replicates);
   while (true) {
+    // One round: samples [done, target) of every replicate, replicate-major.
+    const auto perReplicate = static_cast<std::size_t>(target - done);
+    directions.clear();
     for (std::size_t k = 0; k < replicates; ++k) {
       const std::uint32_t seed = hashCombine(pointSeed, static_cast<std::uint32_t>(k));
       const OwenSobolSequence sobol(seed);
@@ -53,8 +61,14 @@ AoEstimate estimateAo(const AoSettings& s, std::uint32_t pointSeed, const glm::d
       for (int i = done; i < target; ++i) {
         const auto index = static_cast<std::uint32_t>(i);
         const dvec2 u = s.sampler == AoSampler::OwenSobol ? sobol.sample2(index) : random.sample2(index);
-        const dvec3 direction = basis * (cosine ? cosineHemisphere(u) : uniformHemisphere(u));
-        const double d = hitDistance(direction, rmax);
+        directions.push_back(basis * (cosine ? cosineHemisphere(u) : uniformHemisphere(u)));
+      }
+    }
+    distances.assign(directions.size(), 0.0);
+    hitDistances(std::span<const dvec3>(directions), rmax, std::span<double>(distances));
+    for (std::size_t k = 0; k < replicates; ++k) {
+      for (std::size_t i = 0; i < perReplicate; ++i) {
+        const double d = distances[k * perReplicate + i];
         for (std::size_t j = 0; j < radii; ++j) {
           sums[k * radii + j] += aoContribution(s.weighting, d, s.radii[j]);
         }

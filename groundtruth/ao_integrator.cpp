@@ -39,16 +39,17 @@ AoEstimate AmbientOcclusionIntegrator::estimate(const dvec3& position, const dve
   const dvec3 origin = position + normal * rayOffset(position);
   const double t = rays_.scene().shutter.center;
   std::uint64_t traced = 0;
-  AoEstimate e = estimateAo(settings_, pointSeed, basisAround(normal),
-                            [&](const dvec3& direction, double rmax) -> double {
-                              ++traced;
-                              const auto far = static_cast<float>(rmax);
-                              if (occlusionOnly_) {
-                                return rays_.occluded(origin, direction, t, 0.0f, far) ? 0.0 : kInfinity;
-                              }
-                              const auto hit = rays_.intersect(origin, direction, t, 0.0f, far);
-                              return hit ? static_cast<double>(hit->distance) : kInfinity;
-                            });
+  AoEstimate e = estimateAo(
+      settings_, pointSeed, basisAround(normal),
+      [&](std::span<const dvec3> directions, double rmax, std::span<double> distances) {
+        traced += directions.size();
+        const auto far = static_cast<float>(rmax);
+        if (occlusionOnly_) {
+          rays_.occludedFrom(origin, directions, t, 0.0f, far, distances);
+        } else {
+          rays_.distancesFrom(origin, directions, t, 0.0f, far, distances);
+        }
+      });
   if (rays) *rays += traced;
   return e;
 }

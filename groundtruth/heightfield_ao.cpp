@@ -64,8 +64,11 @@ AoEstimate HeightFieldAo::estimate(int x, int y, std::uint64_t* steps) const {
   const dvec3 origin = p + n * AmbientOcclusionIntegrator::rayOffset(p);
   std::uint64_t local = 0;
   AoEstimate e = estimateAo(settings_, AmbientOcclusionIntegrator::pixelSeed(settings_.seed, x, y),
-                            basisAround(n), [&](const dvec3& direction, double rmax) {
-                              return hitDistance(origin, direction, rmax, static_cast<int>(i), local);
+                            basisAround(n),
+                            [&](std::span<const dvec3> directions, double rmax, std::span<double> out) {
+                              for (std::size_t k = 0; k < directions.size(); ++k) {
+                                out[k] = hitDistance(origin, directions[k], rmax, static_cast<int>(i), local);
+                              }
                             });
   if (steps) *steps += local;
   return e;

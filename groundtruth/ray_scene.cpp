@@ -185,3 +185,74 @@ bool RayScene::occluded(const dvec3& origin, const dvec3& direction, double fram
 }
 
 }  // namespace fxt
+
+namespace fxt {
+
+namespace {
+
+template <typename Packet>
+void fillPacket(Packet& p, int valid[8], const dvec3& origin, std::span<const dvec3> directions,
+                std::size_t first, float time, float tnear, float tfar) {
+  for (std::size_t k = 0; k < 8; ++k) {
+    const std::size_t i = first + k;
+    const bool active = i < directions.size();
+    valid[k] = active ? -1 : 0;
+    const dvec3 d = active ? directions[i] : dvec3(0, 0, 1);
+    p.org_x[k] = static_cast<float>(origin.x);
+    p.org_y[k] = static_cast<float>(origin.y);
+    p.org_z[k] = static_cast<float>(origin.z);
+    p.dir_x[k] = static_cast<float>(d.x);
+    p.dir_y[k] = static_cast<float>(d.y);
+    p.dir_z[k] = static_cast<float>(d.z);
+    p.tnear[k] = tnear;
+    p.tfar[k] = tfar;
+    p.time[k] = time;
+    p.mask[k] = ~0u;
+    p.id[k] = static_cast<unsigned>(k);
+    p.flags[k] = 0;
+  }
+}
+
+}  // namespace
+
+void RayScene::distancesFrom(const dvec3& origin, std::span<const dvec3> directions,
+                             double frameTime, float tnear, float tfar,
+                             std::span<double> distances) const {
+  FXT_CHECK_EQ(directions.size(), distances.size());
+  const float time = embreeTime(frameTime);
+  for (std::size_t first = 0; first < directions.size(); first += 8) {
+    alignas(32) RTCRayHit8 packet;
+    alignas(32) int valid[8];
+    fillPacket(packet.ray, valid, origin, directions, first, time, tnear, tfar);
+    for (int k = 0; k < 8; ++k) packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    rtcIntersect8(valid, top_, &context, &packet);
+    for (std::size_t k = 0; k < 8 && first + k < directions.size(); ++k) {
+      distances[first + k] = packet.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID
+                                 ? static_cast<double>(kInfinity)
+                                 : static_cast<double>(packet.ray.tfar[k]);
+    }
+  }
+}
+
+void RayScene::occludedFrom(const dvec3& origin, std::span<const dvec3> directions,
+                            double frameTime, float tnear, float tfar,
+                            std::span<double> distances) const {
+  FXT_CHECK_EQ(directions.size(), distances.size());
+  const float time = embreeTime(frameTime);
+  for (std::size_t first = 0; first < directions.size(); first += 8) {
+    alignas(32) RTCRay8 packet;
+    alignas(32) int valid[8];
+    fillPacket(packet, valid, origin, directions, first, time, tnear, tfar);
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    rtcOccluded8(valid, top_, &context, &packet);
+    for (std::size_t k = 0; k < 8 && first + k < directions.size(); ++k) {
+      // Embree sets tfar to -inf for an occluded ray.
+      distances[first + k] = packet.tfar[k] < 0.0f ? 0.0 : static_cast<double>(kInfinity);
+    }
+  }
+}
+
+}  // namespace fxt

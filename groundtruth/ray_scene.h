@@ -6,6 +6,7 @@
 #include <embree3/rtcore.h>
 
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "groundtruth/embree_device.h"
@@ -34,6 +35,14 @@ class RayScene {
                                                 float tfar = kInfinity) const;
   [[nodiscard]] bool occluded(const dvec3& origin, const dvec3& direction, double frameTime,
                               float tnear, float tfar) const;
+
+  // Many rays from one origin (AO's directions around a point), traced as packets of 8:
+  // measured 3.8x the rays/s of single rays on these rays (bench/README.md). Each distance is
+  // the first hit's in [tnear, tfar], or +inf; occludedFrom only tells hit (0) from none.
+  void distancesFrom(const dvec3& origin, std::span<const dvec3> directions, double frameTime,
+                     float tnear, float tfar, std::span<double> distances) const;
+  void occludedFrom(const dvec3& origin, std::span<const dvec3> directions, double frameTime,
+                    float tnear, float tfar, std::span<double> distances) const;
 
   // The object-to-world transform Embree uses for `instance` at frame time t, and its inverse
   // (cached at the shutter center and for static instances: this is on every hit's path).

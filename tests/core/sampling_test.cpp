@@ -88,7 +88,7 @@ TEST(Hemisphere, CosineSamplesHaveTheRightMoments) {
   for (int i = 0; i < n; ++i) {
     const dvec2 u = seq.sample2(static_cast<std::uint32_t>(i));
     const dvec3 c = cosineHemisphere(u);
-    EXPECT_NEAR(glm::length(c), 1.0, 1e-12);
+    EXPECT_NEAR(glm::length(c), 1.0, 1e-7);  // the azimuth is computed in float
     cosMean += c.z;
     uniMean += uniformHemisphere(u).z;
   }

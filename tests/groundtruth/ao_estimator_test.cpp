@@ -9,6 +9,13 @@
 namespace fxt {
 namespace {
 
+// A wall at distance a (in units of the radius) along -y: blocked iff -w_y > a.
+auto wallOracle(double a) {
+  return [a](std::span<const dvec3> directions, double, std::span<double> out) {
+    for (std::size_t i = 0; i < directions.size(); ++i) out[i] = -directions[i].y > a ? 0.0 : kInfinity;
+  };
+}
+
 TEST(AoEstimator, ErrorBarsFollowStudentsT) {
   // A wall at distance a = 0.49 r: blocked iff -w_y > a, V = 1 - (acos a - a sqrt(1-a^2))/pi.
   // With 16 replicates, error / stderr is t-distributed with 15 degrees of freedom:
@@ -27,7 +34,7 @@ TEST(AoEstimator, ErrorBarsFollowStudentsT) {
       const int points = 1500;
       for (int p = 0; p < points; ++p) {
         const AoEstimate e = estimateAo(s, hash32(static_cast<std::uint32_t>(p)), glm::dmat3(1.0),
-                                        [&](const dvec3& w, double) { return -w.y > a ? 0.0 : kInfinity; });
+                                        wallOracle(a));
         const double err = e.visibility[0] - truth;
         z2 += err * err / (e.stderr[0] * e.stderr[0]);
         se2 += e.stderr[0] * e.stderr[0];
@@ -49,7 +56,7 @@ TEST(AoEstimator, AdaptiveSamplingStopsAtTheTargetOrTheBudget) {
   AoSettings s;
   s.radii = {1.0};
   s.targetStderr = 0.004;
-  auto wall = [](const dvec3& w, double) { return -w.y > 0.3 ? 0.0 : kInfinity; };
+  auto wall = wallOracle(0.3);
   const AoEstimate e = estimateAo(s, 5, glm::dmat3(1.0), wall);
   EXPECT_LE(e.stderr[0], s.targetStderr);
   EXPECT_GT(e.samples, s.minSamples);
@@ -58,7 +65,7 @@ TEST(AoEstimator, AdaptiveSamplingStopsAtTheTargetOrTheBudget) {
   EXPECT_EQ(capped.samples, 128);
   // Nothing in the way: stops as soon as the unseen-event floor sqrt(.5)/n meets the target.
   s.maxSamples = 4096;
-  const AoEstimate open = estimateAo(s, 5, glm::dmat3(1.0), [](const dvec3&, double) { return kInfinity; });
+  const AoEstimate open = estimateAo(s, 5, glm::dmat3(1.0), wallOracle(2.0));
   EXPECT_EQ(open.visibility[0], 1.0);
   EXPECT_EQ(open.samples, 256);  // sqrt(.5)/128 = 0.0055 > 0.004 >= sqrt(.5)/256
 }

@@ -78,7 +78,9 @@ TEST(AoTruth, SecondRunComesFromTheCacheAndDamageIsRecomputed) {
   auto a = first.result.images[1].channel("ao.V");
   auto b = second.result.images[1].channel("ao.V");
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!std::isnan(a[i])) EXPECT_EQ(a[i], b[i]);
+    if (!std::isnan(a[i])) {
+      EXPECT_EQ(a[i], b[i]);
+    }
   }
   // Damage one radius's entry: the job is recomputed, to the same bits.
   const auto path = cache.pathFor(aoTruthKey(scene, s, 1, AoReference::RayTraced));
@@ -87,7 +89,9 @@ TEST(AoTruth, SecondRunComesFromTheCacheAndDamageIsRecomputed) {
   EXPECT_FALSE(third.fromCache);
   auto c = third.result.images[1].channel("ao.V");
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!std::isnan(a[i])) EXPECT_EQ(a[i], c[i]);
+    if (!std::isnan(a[i])) {
+      EXPECT_EQ(a[i], c[i]);
+    }
   }
 }
 

@@ -29,3 +29,15 @@ fxtruth_test(app_tests
   LIBS fxtruth::core)
 target_compile_definitions(app_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
 add_dependencies(app_tests fxtruth)
+
+set(FXTRUTH_FLIP_PYTHON "${PROJECT_SOURCE_DIR}/build/pyenv/bin/python" CACHE FILEPATH
+    "Python with flip-evaluator 1.7, for the FLIP parity test")
+fxtruth_test(metrics_tests
+  SOURCES metrics/mask_test.cpp metrics/error_stats_test.cpp metrics/ssim_test.cpp
+          metrics/flip_test.cpp metrics/flip_parity_test.cpp metrics/noise_aware_test.cpp
+          metrics/affine_fit_test.cpp metrics/ao_decomposition_test.cpp
+          metrics/comparison_test.cpp metrics/separable_filter_test.cpp
+  LIBS fxtruth::metrics)
+target_compile_definitions(metrics_tests PRIVATE
+  FXTRUTH_FLIP_PYTHON="${FXTRUTH_FLIP_PYTHON}"
+  FXTRUTH_FLIP_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/metrics/run_flip_evaluator.py")

@@ -10,11 +10,12 @@ PACKAGES=(
   libopenimageio-dev openimageio-tools libopencv-core-dev
   libopenexr-dev
   libglm-dev
-  libvulkan-dev mesa-vulkan-drivers vulkan-tools
+  libvulkan-dev mesa-vulkan-drivers vulkan-tools vulkan-validationlayers
   glslang-dev glslang-tools
   libtinygltf-dev libstb-dev
   libcli11-dev nlohmann-json3-dev libtbb-dev libfmt-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3-venv python3-pip
 )
 
 missing=()
@@ -30,6 +31,16 @@ if ((${#missing[@]})); then
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -q
   apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+# Python side, tests only: NVIDIA's flip-evaluator 1.7 (and numpy, for its API) in a venv,
+# for the FLIP parity test of metrics/ (tests/metrics/run_flip_evaluator.py).
+pyenv=build/pyenv
+if ! "$pyenv/bin/python" -c 'import importlib.metadata as m, numpy, flip_evaluator
+assert m.version("flip-evaluator") == "1.7"' 2>/dev/null; then
+  echo "bootstrap: installing flip-evaluator 1.7 into $pyenv"
+  python3 -m venv "$pyenv"
+  "$pyenv/bin/pip" install -q --disable-pip-version-check flip-evaluator==1.7 numpy==2.4.6
 fi
 
 preset="${FXTRUTH_PRESET:-release}"

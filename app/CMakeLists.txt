@@ -3,7 +3,11 @@ add_executable(fxtruth
   main.cpp
   verb_scenes.cpp
   verb_gbuffer.cpp
+  verb_shade.cpp
+  verb_shade_ao.cpp
   verb_truth.cpp
+  verb_truth_mb.cpp
+  verb_sweep.cpp
 )
-target_link_libraries(fxtruth PRIVATE fxtruth::groundtruth fxtruth::scenes fxtruth::core
+target_link_libraries(fxtruth PRIVATE fxtruth::pipeline fxtruth::effects fxtruth::groundtruth fxtruth::scenes fxtruth::core
                       CLI11::CLI11 TBB::tbb fxtruth_warnings)

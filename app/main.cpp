@@ -19,11 +19,15 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1024));
   app.add_flag("-q,--quiet", global.quiet, "No progress output");
   app.add_flag("-v,--verbose", global.verbose, "Debug logging");
+  app.add_option("--device", global.device, "Vulkan device: index or part of its name (default: lavapipe)");
+  app.add_option("--shaders", global.shaders, "Shader folder to compile (default: the source's shaders/)");
 
   fxt::app::VerbRun run;
   fxt::app::addScenesVerb(app, run);
   fxt::app::addGBufferVerb(app, run);
+  fxt::app::addShadeVerb(app, run, global);
   fxt::app::addTruthVerb(app, run);
+  fxt::app::addSweepVerbs(app, run, global);
 
   try {
     app.parse(argc, argv);

@@ -108,6 +108,7 @@ int runTruthAo(const TruthAoArgs& a) {
 void addTruthVerb(CLI::App& app, VerbRun& run) {
   auto* truth = app.add_subcommand("truth", "Compute ground truth: ray-traced references");
   truth->require_subcommand(1);
+  addTruthMbCommand(*truth, run);
   auto a = std::make_shared<TruthAoArgs>();
   auto* ao = truth->add_subcommand(
       "ao", "Hemisphere AO visibility V_r at the G-buffer's hit points, with per-pixel standard error");

@@ -15,10 +15,18 @@ struct GlobalOptions {
   int threads = 0;  // 0: all cores
   bool quiet = false;
   bool verbose = false;
+  std::string device;   // Vulkan device for the shaders: "" (lavapipe), an index, or part of a name
+  std::string shaders;  // shader folder to compile from; "" : the source tree's shaders/
 };
 
 void addScenesVerb(CLI::App& app, VerbRun& run);
 void addGBufferVerb(CLI::App& app, VerbRun& run);
+void addShadeVerb(CLI::App& app, VerbRun& run, const GlobalOptions& global);
+// `shade ao`, registered by addShadeVerb on its `shade` subcommand (app/verb_shade_ao.cpp).
+void addShadeAoCommand(CLI::App& shade, VerbRun& run, const GlobalOptions& global);
 void addTruthVerb(CLI::App& app, VerbRun& run);
+void addSweepVerbs(CLI::App& app, VerbRun& run, const GlobalOptions& global);
+// `truth mb`, registered by addTruthVerb on its `truth` subcommand.
+void addTruthMbCommand(CLI::App& truth, VerbRun& run);
 
 }  // namespace fxt::app

@@ -12,6 +12,10 @@ add_library(fxtruth_groundtruth
   gt_cache.cpp
   heightfield_ao.cpp
   ao_truth.cpp
+  mb_settings.cpp
+  motion_footprint.cpp
+  mb_integrator.cpp
+  mb_truth.cpp
 )
 add_library(fxtruth::groundtruth ALIAS fxtruth_groundtruth)
 target_link_libraries(fxtruth_groundtruth

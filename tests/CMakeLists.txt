@@ -22,14 +22,34 @@ fxtruth_test(groundtruth_tests
   SOURCES groundtruth/gbuffer_test.cpp groundtruth/motion_steps_test.cpp
           groundtruth/ao_integrator_test.cpp groundtruth/ao_estimator_test.cpp
           groundtruth/gt_cache_test.cpp
+          groundtruth/mb_estimator_test.cpp groundtruth/mb_integrator_test.cpp
+          groundtruth/mb_truth_test.cpp groundtruth/motion_footprint_test.cpp
   LIBS fxtruth::groundtruth TBB::tbb)
 
 fxtruth_test(app_tests
-  SOURCES app/cli_test.cpp
+  SOURCES app/cli_test.cpp app/run_test.cpp
   LIBS fxtruth::core)
 target_compile_definitions(app_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
 add_dependencies(app_tests fxtruth)
 
+# effects: the Vulkan runner on lavapipe, the motion-blur passes against their C++ twins, the
+# `shade` verb end to end. Vulkan missing is a failure, not a skip.
+fxtruth_test(effects_tests
+  SOURCES effects/glsl_compiler_test.cpp effects/vulkan_runner_test.cpp
+          effects/motion_blur_settings_test.cpp effects/motion_blur_parity_test.cpp
+          effects/motion_blur_properties_test.cpp effects/shade_cli_test.cpp
+          effects/ao_settings_test.cpp effects/ao_parity_test.cpp effects/ao_properties_test.cpp
+          effects/ao_precision_test.cpp effects/ao_shade_cli_test.cpp
+  LIBS fxtruth::effects fxtruth::groundtruth fxtruth::scenes TBB::tbb GTest::gmock)
+target_compile_definitions(effects_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
+add_dependencies(effects_tests fxtruth)
+
+fxtruth_test(pipeline_tests
+  SOURCES pipeline/result_table_test.cpp pipeline/sweep_test.cpp
+  LIBS fxtruth::pipeline nlohmann_json::nlohmann_json)
+
+# metrics: known answers first; the FLIP parity test runs NVIDIA's flip-evaluator from the
+# Python venv that tools/bootstrap.sh makes (build/pyenv), and fails when it is missing.
 set(FXTRUTH_FLIP_PYTHON "${PROJECT_SOURCE_DIR}/build/pyenv/bin/python" CACHE FILEPATH
     "Python with flip-evaluator 1.7, for the FLIP parity test")
 fxtruth_test(metrics_tests

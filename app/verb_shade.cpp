@@ -1,0 +1,191 @@
+// `fxtruth shade mb SCENE --tier current-gen|dx11 [knobs]`: the scene's G-buffer (rendered, or
+// read from a *.exr), through the motion-blur shaders on Vulkan; writes the result EXR and
+// prints each pass's device time.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <optional>
+#include <span>
+
+#include "app/verbs.h"
+#include "core/error.h"
+#include "core/image_io.h"
+#include "effects/motionblur/motion_blur_effect.h"
+#include "effects/vulkan/glsl_compiler.h"
+#include "effects/vulkan/vulkan_context.h"
+#include "groundtruth/gbuffer.h"
+#include "scenes/scene_library.h"
+
+namespace fxt::app {
+
+namespace {
+
+// Unset options keep the tier's value.
+struct ShadeMbArgs {
+  std::string scene;
+  std::string tier = "current-gen";
+  std::optional<int> taps;
+  std::optional<double> maxRadius;
+  std::optional<double> tileSize;
+  std::string radiusUnit = "px";
+  std::optional<std::string> jitter;
+  std::optional<double> softDepthExtent;
+  std::optional<double> centerWeight;
+  std::optional<std::string> velocityEncoding;
+  std::optional<bool> branchOnVelocity;
+  std::optional<bool> alternateVelocities;
+  std::vector<int> resolution;
+  std::string output = "out";
+  int runs = 3;
+};
+
+MotionBlurSettings settingsFrom(const ShadeMbArgs& a) {
+  MotionBlurSettings s = motionBlurTier(a.tier);
+  const ScreenUnit unit = parseUnit(a.radiusUnit);
+  bool custom = false;
+  // Sets `field` to convert(*option) when the option was given.
+  const auto take = [&custom](auto& field, const auto& option, auto convert) {
+    if (!option) return;
+    field = convert(*option);
+    custom = true;
+  };
+  const auto same = [](const auto& v) { return v; };
+  const auto length = [unit](double v) { return ScreenLength{v, unit}; };
+  take(s.taps, a.taps, same);
+  take(s.maxRadius, a.maxRadius, length);
+  take(s.tileSize, a.tileSize, length);
+  take(s.jitter, a.jitter, [](const std::string& v) { return parseJitter(v); });
+  take(s.softDepthExtent, a.softDepthExtent, same);
+  take(s.centerWeight, a.centerWeight, same);
+  take(s.velocityEncoding, a.velocityEncoding,
+       [](const std::string& v) { return parseEncoding(v); });
+  take(s.branchOnVelocity, a.branchOnVelocity, same);
+  take(s.alternateVelocities, a.alternateVelocities, same);
+  if (custom) s.name = a.tier + "-custom";
+  validate(s);
+  return s;
+}
+
+// A *.exr is read as a G-buffer; anything else is a scene to render.
+Image gbufferOf(const ShadeMbArgs& a, std::string& name) {
+  if (std::filesystem::path(a.scene).extension() == ".exr") {
+    if (!a.resolution.empty()) {
+      throw makeError("--resolution: not with a G-buffer file ({})", a.scene);
+    }
+    name = std::filesystem::path(a.scene).stem().stem().string();
+    return readExr(a.scene);
+  }
+  Scene scene = loadScene(a.scene);
+  if (!a.resolution.empty()) {
+    const auto& r = a.resolution;
+    if (r.size() != 2 || r[0] < 1 || r[1] < 1 || r[0] > 16384 || r[1] > 16384) {
+      throw makeError("--resolution: expected WIDTH HEIGHT, each 1..16384");
+    }
+    scene.resolution = {r[0], r[1]};
+  }
+  name = scene.name;
+  EmbreeDevice device;
+  RayScene rays(scene, device);
+  return renderGBuffer(rays);
+}
+
+// Per pass, the median over `runs` of its device time.
+std::vector<vk::PassTime> medianPassTimes(std::span<const MotionBlurRun> runs) {
+  std::vector<vk::PassTime> out = runs.front().passTimes;
+  for (std::size_t p = 0; p < out.size(); ++p) {
+    std::vector<double> ns;
+    for (const auto& r : runs) ns.push_back(r.passTimes[p].nanoseconds);
+    std::sort(ns.begin(), ns.end());
+    out[p].nanoseconds =
+        ns.size() % 2 ? ns[ns.size() / 2] : 0.5 * (ns[ns.size() / 2 - 1] + ns[ns.size() / 2]);
+  }
+  return out;
+}
+
+int runShadeMb(const ShadeMbArgs& a, const GlobalOptions& global) {
+  const MotionBlurSettings settings = settingsFrom(a);
+  std::string name;
+  const Image gbuffer = gbufferOf(a, name);
+  const MotionBlurInputs inputs = motionBlurInputs(gbuffer);
+
+  vk::VulkanOptions options;
+  options.device = global.device;
+  const vk::VulkanContext context(options);
+  const vk::GlslCompiler compiler(global.shaders.empty() ? vk::builtinShaderDir()
+                                                         : std::filesystem::path(global.shaders));
+  const MotionBlurEffect effect(context, compiler, settings);
+  // Run 1 warms up (drivers may compile a pipeline on its first dispatch, and the G-buffer's
+  // worker threads may still be spinning); the times are the per-pass medians of the rest.
+  std::vector<MotionBlurRun> runs;
+  for (int i = 0; i < a.runs; ++i) runs.push_back(effect.run(inputs));
+  const auto times =
+      medianPassTimes(runs.size() > 1 ? std::span(runs).subspan(1) : std::span(runs));
+  MotionBlurRun run = std::move(runs.back());
+  run.passTimes = times;
+  if (!run.health.clean()) spdlog::warn("{}: {}", name, run.health.describe());
+
+  const auto path =
+      std::filesystem::path(a.output) / fmt::format("{}.mb.{}.exr", name, settings.name);
+  Image result = motionBlurImage(effect, run);
+  result.metadata()["scene"] = name;
+  writeExr(result, path);
+
+  fmt::print("{} {}x{}, motion blur {}\n  on {}\n  device time per pass, {}:\n", name,
+             inputs.width(), inputs.height(), describe(settings), context.info().describe(),
+             a.runs > 1 ? fmt::format("median of {} runs after a warm-up", a.runs - 1)
+                        : std::string("one cold run"));
+  double total = 0.0;
+  for (const auto& t : run.passTimes) {
+    fmt::print("  {:<16} {:9.3f} ms\n", t.pass, t.nanoseconds * 1e-6);
+    total += t.nanoseconds;
+  }
+  if (run.passTimes.empty()) fmt::print("  (the device's queue has no timestamps)\n");
+  fmt::print("  {:<16} {:9.3f} ms\n-> {}\n", "total", total * 1e-6, path.string());
+  return 0;
+}
+
+}  // namespace
+
+void addShadeVerb(CLI::App& app, VerbRun& run, const GlobalOptions& global) {
+  auto* shade = app.add_subcommand(
+      "shade", "Run a production screen-space effect's shaders on a scene's G-buffer (Vulkan)");
+  shade->require_subcommand(1);
+  addShadeAoCommand(*shade, run, global);
+  auto a = std::make_shared<ShadeMbArgs>();
+  auto* mb = shade->add_subcommand(
+      "mb",
+      "Motion blur (velocity clamp + encode, TileMax, NeighborMax, reconstruction): writes "
+      "DIR/SCENE.mb.TIER.exr and prints each pass's device time");
+  mb->add_option("scene", a->scene, "Built-in scene, manifest, glTF, or a G-buffer *.exr")
+      ->required();
+  mb->add_option("--tier", a->tier, "Preset of every knob (the seed's table)")
+      ->check(CLI::IsMember(motionBlurTierNames()))
+      ->capture_default_str();
+  mb->add_option("--taps", a->taps, "Taps per pixel, center included (odd, 3..63)");
+  mb->add_option("--max-radius", a->maxRadius, "Longest blur, in --radius-unit");
+  mb->add_option("--tile-size", a->tileSize,
+                 "TileMax tile side, in --radius-unit (default: max radius)");
+  mb->add_option(
+        "--radius-unit", a->radiusUnit,
+        "Unit of --max-radius and --tile-size: px, or height (fraction of the image height)")
+      ->capture_default_str();
+  mb->add_option("--jitter", a->jitter, "none | checkerboard | random-4x4");
+  mb->add_option("--soft-depth-extent", a->softDepthExtent,
+                 "Depth ramp of the fore/background test (depth units)");
+  mb->add_option("--center-weight", a->centerWeight, "Scale of the center tap's weight (0, 1e6]");
+  mb->add_option("--velocity-encoding", a->velocityEncoding, "float | unorm16 | unorm8");
+  mb->add_option("--branch-on-velocity", a->branchOnVelocity,
+                 "Skip still neighborhoods (true/false)");
+  mb->add_option("--alternate-velocities", a->alternateVelocities,
+                 "Every other tap along v_C (true/false)");
+  mb->add_option("--resolution", a->resolution, "Override the scene's WIDTH HEIGHT")->expected(2);
+  mb->add_option("-o,--output", a->output, "Output folder")->capture_default_str();
+  mb->add_option("--runs", a->runs, "Runs (the same bits each); times: medians after the first")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  mb->callback([&run, &global, a] { run = [&global, a] { return runShadeMb(*a, global); }; });
+}
+
+}  // namespace fxt::app

@@ -1,0 +1,135 @@
+#include "effects/motionblur/motion_blur_effect.h"
+
+#include <fmt/format.h>
+
+#include <cstring>
+
+#include "effects/vulkan/command_recorder.h"
+#include "effects/vulkan/gpu_image.h"
+
+namespace fxt {
+
+namespace {
+
+template <typename Texel>
+TexelGrid<Texel> readGrid(const vk::CommandRecorder& commands, vk::Readback readback, int width,
+                          int height) {
+  TexelGrid<Texel> grid(width, height);
+  const auto bytes = commands.read(readback);
+  FXT_CHECK_EQ(bytes.size(), grid.texels.size() * sizeof(Texel));
+  std::memcpy(grid.texels.data(), bytes.data(), bytes.size());
+  return grid;
+}
+
+MotionBlurVariant checkedVariant(const MotionBlurSettings& settings) {
+  validate(settings);
+  return variantOf(settings);
+}
+
+}  // namespace
+
+MotionBlurEffect::MotionBlurEffect(const vk::VulkanContext& context,
+                                   const vk::GlslCompiler& compiler, MotionBlurSettings settings)
+    : context_(context),
+      settings_(std::move(settings)),
+      shaderRoot_(compiler.root()),
+      velocity_(context, compiler, checkedVariant(settings_)),
+      tileMax_(context, compiler, variantOf(settings_)),
+      neighborMax_(context, compiler, variantOf(settings_)),
+      reconstruction_(context, compiler, variantOf(settings_)) {}
+
+MotionBlurRun MotionBlurEffect::run(const MotionBlurInputs& inputs,
+                                    const MotionBlurRunOptions& options) const {
+  FXT_CHECK_MSG(inputs.velocity.width == inputs.width() &&
+                    inputs.velocity.height == inputs.height() &&
+                    inputs.depth.width == inputs.width() && inputs.depth.height == inputs.height(),
+                "motion blur inputs of different sizes: color {}x{}, velocity {}x{}, depth {}x{}",
+                inputs.width(), inputs.height(), inputs.velocity.width, inputs.velocity.height,
+                inputs.depth.width, inputs.depth.height);
+  MotionBlurRun result;
+  result.params = resolveMotionBlur(settings_, inputs.width(), inputs.height());
+  result.health = inspect(inputs);
+  const auto& c = result.params.constants;
+
+  vk::GpuImage color(context_, c.width, c.height, VK_FORMAT_R32G32B32A32_SFLOAT);
+  vk::GpuImage velocity(context_, c.width, c.height, VK_FORMAT_R32G32_SFLOAT);
+  vk::GpuImage depth(context_, c.width, c.height, VK_FORMAT_R32_SFLOAT);
+  vk::GpuImage packed(context_, c.width, c.height, VK_FORMAT_R32G32B32A32_SFLOAT);
+  vk::GpuImage tileMax(context_, c.tilesX, c.tilesY, VK_FORMAT_R32G32_SFLOAT);
+  vk::GpuImage neighborMax(context_, c.tilesX, c.tilesY, VK_FORMAT_R32G32_SFLOAT);
+  vk::GpuImage output(context_, c.width, c.height, VK_FORMAT_R32G32B32A32_SFLOAT);
+
+  vk::CommandRecorder commands(context_);
+  vk::TimestampPool timestamps(context_, 4);
+  timestamps.reset(commands.handle());
+  commands.upload(color, inputs.color.bytes());
+  commands.upload(velocity, inputs.velocity.bytes());
+  commands.upload(depth, inputs.depth.bytes());
+  for (vk::GpuImage* written : {&packed, &tileMax, &neighborMax, &output}) {
+    commands.prepareForCompute(*written);
+  }
+
+  timestamps.begin(commands.handle(), VelocityPass::kName);
+  velocity_.record(commands, velocity, depth, packed, result.params);
+  timestamps.end(commands.handle());
+  commands.computeBarrier();  // TileMax and the reconstruction read the packed velocity
+
+  timestamps.begin(commands.handle(), TileMaxPass::kName);
+  tileMax_.record(commands, packed, tileMax, result.params);
+  timestamps.end(commands.handle());
+  commands.computeBarrier();  // NeighborMax reads the tile maxima
+
+  timestamps.begin(commands.handle(), NeighborMaxPass::kName);
+  neighborMax_.record(commands, tileMax, neighborMax, result.params);
+  timestamps.end(commands.handle());
+  commands.computeBarrier();  // the reconstruction reads the neighborhood maxima
+
+  timestamps.begin(commands.handle(), ReconstructionPass::kName);
+  reconstruction_.record(commands, color, packed, neighborMax, output, result.params);
+  timestamps.end(commands.handle());
+
+  const vk::Readback outputBack = commands.download(output);
+  std::optional<vk::Readback> packedBack, tileBack, neighborBack;
+  if (options.keepIntermediates) {
+    packedBack = commands.download(packed);
+    tileBack = commands.download(tileMax);
+    neighborBack = commands.download(neighborMax);
+  }
+  commands.submitAndWait();
+
+  result.output = readGrid<glm::vec4>(commands, outputBack, c.width, c.height);
+  if (options.keepIntermediates) {
+    result.intermediates =
+        MotionBlurIntermediates{readGrid<glm::vec4>(commands, *packedBack, c.width, c.height),
+                                readGrid<glm::vec2>(commands, *tileBack, c.tilesX, c.tilesY),
+                                readGrid<glm::vec2>(commands, *neighborBack, c.tilesX, c.tilesY)};
+  }
+  result.passTimes = timestamps.results();
+  return result;
+}
+
+Image motionBlurImage(const MotionBlurEffect& effect, const MotionBlurRun& run) {
+  const auto& grid = run.output;
+  Image image(grid.width, grid.height);
+  for (int k = 0; k < 3; ++k) {
+    auto plane = image.addChannel(mbchannels::kColor[k]);
+    for (std::size_t i = 0; i < grid.texels.size(); ++i) plane[i] = grid.texels[i][k];
+  }
+  auto& meta = image.metadata();
+  meta["effect"] = "motion_blur";
+  meta["setting"] = effect.settings().name;
+  meta["settings"] = describe(effect.settings());
+  meta["device"] = effect.device().describe();
+  meta["shaders"] = effect.shaderRoot().string();
+  meta["version"] = FXTRUTH_VERSION;
+  double total = 0.0;
+  for (const auto& t : run.passTimes) {
+    meta["time_ns." + t.pass] = fmt::format("{:.0f}", t.nanoseconds);
+    total += t.nanoseconds;
+  }
+  if (!run.passTimes.empty()) meta["time_ns.total"] = fmt::format("{:.0f}", total);
+  if (!run.health.clean()) meta["input_replaced"] = run.health.describe();
+  return image;
+}
+
+}  // namespace fxt

@@ -1,0 +1,46 @@
+// Device timestamps around each pass of a submission, converted to nanoseconds with the
+// device's timestampPeriod. On lavapipe they are CPU time; the same code times a real GPU.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "effects/vulkan/vk_handle.h"
+
+namespace fxt::vk {
+
+class VulkanContext;
+
+struct PassTime {
+  std::string pass;
+  double nanoseconds = 0.0;
+};
+
+class TimestampPool {
+ public:
+  TimestampPool(const VulkanContext& context, std::uint32_t maxPasses);
+
+  // False when the compute queue has no timestamp bits: then nothing is recorded and results()
+  // is empty.
+  [[nodiscard]] bool supported() const { return validBits_ > 0; }
+
+  // Record reset() before the first begin() of a command buffer; then begin/end around each pass.
+  void reset(VkCommandBuffer commands);
+  void begin(VkCommandBuffer commands, std::string pass);
+  void end(VkCommandBuffer commands);
+
+  // The passes in recording order; valid once the submission has finished.
+  [[nodiscard]] std::vector<PassTime> results() const;
+
+ private:
+  VkDevice device_;
+  std::uint32_t maxPasses_;
+  std::uint32_t validBits_;
+  double periodNs_;
+  UniqueQueryPool pool_;
+  std::vector<std::string> passes_;
+  bool open_ = false;
+};
+
+}  // namespace fxt::vk

@@ -1,0 +1,18 @@
+# pipeline: runs are plans. From scenes and requested settings it derives the jobs (G-buffers,
+# ground truth, shader runs, comparisons), reuses the store, runs the rest, and writes tidy
+# results. On top of groundtruth, effects and metrics; app's verbs call it.
+add_library(fxtruth_pipeline
+  result_table.cpp
+  setting_grid.cpp
+  mb_knobs.cpp
+  ao_knobs.cpp
+  sweep_spec.cpp
+  row_store.cpp
+  versions.cpp
+  sweep_runner.cpp
+)
+add_library(fxtruth::pipeline ALIAS fxtruth_pipeline)
+target_link_libraries(fxtruth_pipeline
+  PUBLIC fxtruth::groundtruth fxtruth::effects fxtruth::metrics fxtruth::scenes fxtruth::core
+         nlohmann_json::nlohmann_json
+  PRIVATE fxtruth_warnings)

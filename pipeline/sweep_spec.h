@@ -1,0 +1,36 @@
+// What a sweep runs: scenes, the ground-truth budgets, and the grid or list of shader settings
+// per effect (docs/sweeps.md). `fxtruth run` is the built-in spec defaultRunSpec().
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/math.h"
+#include "groundtruth/ao_settings.h"
+#include "groundtruth/mb_settings.h"
+#include "pipeline/setting_grid.h"
+
+namespace fxt {
+
+struct SweepSpec {
+  std::string name = "sweep";
+  std::vector<std::string> scenes;  // built-in names, manifests or glTF files
+  std::optional<ivec2> resolution;  // overrides every scene's
+  AoSettings aoTruth;               // radii come from the shader settings (or the scene's)
+  bool heightField = true;          // also the height-field reference (AO decomposition)
+  MbSettings mbTruth;
+  std::vector<EffectSetting> ao;           // AO shader settings, expanded
+  std::vector<EffectSetting> motionBlur;   // motion-blur shader settings, expanded
+};
+
+// Throws fxt::Error naming the file and field (unknown fields too).
+SweepSpec loadSweepSpec(const std::filesystem::path& file);
+SweepSpec parseSweepSpec(const std::string& text, const std::filesystem::path& file);
+
+// The README's main job: every built-in scene, each effect it asks for, both seed tiers plus
+// a small radius/taps sweep, at a resolution that finishes in minutes on 2 cores.
+SweepSpec defaultRunSpec();
+
+}  // namespace fxt

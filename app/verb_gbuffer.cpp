@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "app/resolution_option.h"
 #include "app/verbs.h"
 #include "core/error.h"
 #include "core/image_io.h"
@@ -21,13 +22,6 @@ struct GBufferArgs {
   std::vector<int> resolution;
   bool png = false;
 };
-
-ivec2 parseResolution(const std::vector<int>& r) {
-  if (r.size() != 2 || r[0] < 1 || r[1] < 1 || r[0] > 16384 || r[1] > 16384) {
-    throw makeError("--resolution: expected WIDTH HEIGHT, each 1..16384");
-  }
-  return {r[0], r[1]};
-}
 
 void writePreviews(const Image& g, const std::filesystem::path& stem) {
   writePng(g, {gbuffer::kColor[0], gbuffer::kColor[1], gbuffer::kColor[2]},
@@ -53,7 +47,7 @@ int runGBuffer(const GBufferArgs& args) {
   const std::filesystem::path dir = args.output;
   for (const auto& name : names) {
     Scene scene = loadScene(name);
-    if (!args.resolution.empty()) scene.resolution = parseResolution(args.resolution);
+    if (const auto r = resolutionFrom(args.resolution)) scene.resolution = *r;
     RayScene rays(scene, device);
     GBufferStats stats;
     Image g = renderGBuffer(rays, &stats);

@@ -9,6 +9,7 @@
 #include <optional>
 #include <span>
 
+#include "app/resolution_option.h"
 #include "app/verbs.h"
 #include "core/error.h"
 #include "core/image_io.h"
@@ -91,13 +92,7 @@ AoEffectInputs inputsOf(const ShadeAoArgs& a, std::string& name) {
                     a.scene);
   }
   Scene scene = loadScene(a.scene);
-  if (!a.resolution.empty()) {
-    const auto& r = a.resolution;
-    if (r.size() != 2 || r[0] < 1 || r[1] < 1 || r[0] > 16384 || r[1] > 16384) {
-      throw makeError("--resolution: expected WIDTH HEIGHT, each 1..16384");
-    }
-    scene.resolution = {r[0], r[1]};
-  }
+  if (const auto r = resolutionFrom(a.resolution)) scene.resolution = *r;
   name = scene.name;
   if (!scene.effects.ambientOcclusion) {
     spdlog::info("scene '{}' does not ask for AO; shading it because you asked", scene.name);

@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "app/resolution_option.h"
 #include "app/verbs.h"
 #include "core/error.h"
 #include "pipeline/sweep_runner.h"
@@ -23,13 +24,7 @@ struct SweepArgs {
 
 int runSweepVerb(const SweepArgs& a, const GlobalOptions& global) {
   SweepSpec spec = a.spec.empty() ? defaultRunSpec() : loadSweepSpec(a.spec);
-  if (!a.resolution.empty()) {
-    if (a.resolution.size() != 2 || a.resolution[0] < 1 || a.resolution[1] < 1 ||
-        a.resolution[0] > 16384 || a.resolution[1] > 16384) {
-      throw makeError("--resolution: expected WIDTH HEIGHT, each 1..16384");
-    }
-    spec.resolution = ivec2(a.resolution[0], a.resolution[1]);
-  }
+  if (const auto r = resolutionFrom(a.resolution)) spec.resolution = *r;
   RunOptions options;
   options.output = a.output;
   options.cache = a.cache.empty() ? options.output / "cache" : std::filesystem::path(a.cache);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "app/resolution_option.h"
 #include "app/verbs.h"
 #include "core/error.h"
 #include "core/image_io.h"
@@ -70,13 +71,7 @@ void report(const Scene& scene, const char* what, const AoSettings& settings, co
 
 int runTruthAo(const TruthAoArgs& a) {
   Scene scene = loadScene(a.scene);
-  if (!a.resolution.empty()) {
-    if (a.resolution.size() != 2 || a.resolution[0] < 1 || a.resolution[1] < 1 ||
-        a.resolution[0] > 16384 || a.resolution[1] > 16384) {
-      throw makeError("--resolution: expected WIDTH HEIGHT, each 1..16384");
-    }
-    scene.resolution = {a.resolution[0], a.resolution[1]};
-  }
+  if (const auto r = resolutionFrom(a.resolution)) scene.resolution = *r;
   AoSettings settings;
   settings.radii = a.radii.empty() ? scene.effects.aoRadii : a.radii;
   settings.targetStderr = a.targetStderr;

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include "app/resolution_option.h"
 #include "app/verbs.h"
 #include "core/error.h"
 #include "core/image_io.h"
@@ -99,13 +100,7 @@ int runTruthMb(const TruthMbArgs& a) {
   settings.seed = a.seed;
   settings.validate();
   Scene loaded = loadScene(a.scene);
-  if (!a.resolution.empty()) {
-    if (a.resolution.size() != 2 || a.resolution[0] < 1 || a.resolution[1] < 1 ||
-        a.resolution[0] > 16384 || a.resolution[1] > 16384) {
-      throw makeError("--resolution: expected WIDTH HEIGHT, each 1..16384");
-    }
-    loaded.resolution = {a.resolution[0], a.resolution[1]};
-  }
+  if (const auto r = resolutionFrom(a.resolution)) loaded.resolution = *r;
   // The RayScene's time steps and the sharp frame's velocity follow this shutter.
   const Scene scene = withMbShutter(std::move(loaded), settings);
   if (!scene.effects.motionBlur) {

@@ -1,31 +1,16 @@
 #include "pipeline/ao_knobs.h"
 
 #include "core/error.h"
+#include "pipeline/knob_values.h"
 
 namespace fxt {
 
 using nlohmann::json;
 
-namespace {
-
-double number(const json& v, const std::string& at) {
-  if (!v.is_number()) throw makeError("{}: expected a number, got {}", at, v.dump());
-  return v.get<double>();
-}
-int integer(const json& v, const std::string& at) {
-  if (!v.is_number_integer()) throw makeError("{}: expected an integer, got {}", at, v.dump());
-  return v.get<int>();
-}
-std::string text(const json& v, const std::string& at) {
-  if (!v.is_string()) throw makeError("{}: expected a string, got {}", at, v.dump());
-  return v.get<std::string>();
-}
-bool flag(const json& v, const std::string& at) {
-  if (!v.is_boolean()) throw makeError("{}: expected true or false, got {}", at, v.dump());
-  return v.get<bool>();
-}
-
-}  // namespace
+using knob::flag;
+using knob::integer;
+using knob::number;
+using knob::text;
 
 AoEffectSettings aoSettingsFrom(const EffectSetting& setting, double defaultRadius,
                                 const std::string& where) {

@@ -1,29 +1,16 @@
 #include "pipeline/mb_knobs.h"
 
 #include "core/error.h"
+#include "pipeline/knob_values.h"
 
 namespace fxt {
 
 using nlohmann::json;
 
-namespace {
-
-double number(const json& v, const std::string& at) {
-  if (!v.is_number()) throw makeError("{}: expected a number, got {}", at, v.dump());
-  return v.get<double>();
-}
-
-std::string text(const json& v, const std::string& at) {
-  if (!v.is_string()) throw makeError("{}: expected a string, got {}", at, v.dump());
-  return v.get<std::string>();
-}
-
-bool flag(const json& v, const std::string& at) {
-  if (!v.is_boolean()) throw makeError("{}: expected true or false, got {}", at, v.dump());
-  return v.get<bool>();
-}
-
-}  // namespace
+using knob::flag;
+using knob::integer;
+using knob::number;
+using knob::text;
 
 MotionBlurSettings motionBlurSettingsFrom(const EffectSetting& setting, const std::string& where) {
   const json* tier = setting.knob("tier");
@@ -36,8 +23,7 @@ MotionBlurSettings motionBlurSettingsFrom(const EffectSetting& setting, const st
     if (key == "tier" || key == "radius_unit") continue;
     custom = true;
     if (key == "taps") {
-      if (!v.is_number_integer()) throw makeError("{}: expected an integer, got {}", at, v.dump());
-      s.taps = v.get<int>();
+      s.taps = integer(v, at);
     } else if (key == "max_radius") {
       s.maxRadius = {number(v, at), unit};
     } else if (key == "tile_size") {

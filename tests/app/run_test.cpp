@@ -2,29 +2,16 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <sys/wait.h>
 
-#include "support/temp_dir.h"
+#include "support/run_binary.h"
 
 namespace fxt {
 namespace {
 
 using ::testing::HasSubstr;
-
-std::pair<int, std::string> run(const std::string& args) {
-  const std::string cmd = std::string(FXTRUTH_BINARY) + " " + args + " 2>&1";
-  std::string out;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pipe ? ::pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
 
 // results.csv as rows of column -> text (no quoted commas in the columns read here).
 std::vector<std::map<std::string, std::string>> readCsv(const std::filesystem::path& path) {
@@ -48,7 +35,7 @@ std::vector<std::map<std::string, std::string>> readCsv(const std::filesystem::p
 TEST(RunVerb, PrintsTheTableWritesResultsAndReusesTheCache) {
   testing::TempDir dir;
   const std::string args = "-q run --resolution 64 36 --no-images -o " + dir.path().string();
-  const auto [code, out] = run(args);
+  const auto [code, out] = testing::runFxtruth(dir, args);
   ASSERT_EQ(code, 0) << out;
   EXPECT_THAT(out, HasSubstr("| scene"));
   EXPECT_THAT(out, HasSubstr("RMSE"));
@@ -86,7 +73,7 @@ TEST(RunVerb, PrintsTheTableWritesResultsAndReusesTheCache) {
   EXPECT_GT(effects["cornell-box/motion_blur"], 0);
 
   // The same run again: every ground truth and every comparison comes from the store.
-  const auto [code2, out2] = run(args);
+  const auto [code2, out2] = testing::runFxtruth(dir, args);
   ASSERT_EQ(code2, 0) << out2;
   EXPECT_THAT(out2, HasSubstr("(0 computed"));
   EXPECT_THAT(out2, HasSubstr("ground truth 0 computed"));

@@ -1,0 +1,34 @@
+// Runs the fxtruth binary as a user would, capturing stdout and stderr together. Its on-disk
+// caches (the Vulkan pipeline cache) go inside the test's temp dir, never the user's home.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+#include "support/temp_dir.h"
+
+namespace fxt::testing {
+
+struct CommandResult {
+  int exitCode = -1;
+  std::string output;
+};
+
+inline CommandResult runFxtruth(const TempDir& dir, const std::string& args,
+                                const std::string& env = "") {
+  const std::string cmd = "XDG_CACHE_HOME=" + (dir / "xdg-cache").string() + " " + env + " " +
+                          FXTRUTH_BINARY + " " + args + " 2>&1";
+  CommandResult r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
+  const int status = ::pclose(pipe);
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace fxt::testing

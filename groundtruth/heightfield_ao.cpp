@@ -37,17 +37,21 @@ double HeightFieldAo::hitDistance(const dvec3& origin, const dvec3& direction, d
   const dvec2 b = camera_.project(origin + direction * rmax);
   const double pixels = glm::length(b - a);
   const int count = static_cast<int>(std::clamp(std::ceil(2.0 * pixels), 4.0, 16384.0));
+  // Camera-space position is linear along the ray: two vectors, no matrix per step.
+  const dvec3 c0 = camera_.toCameraSpace(origin);
+  const dvec3 cd = camera_.directionToCameraSpace(direction);
   for (int i = 1; i <= count; ++i) {
     ++steps;
     const double s = rmax * i / count;
-    const dvec3 p = origin + direction * s;
-    if (camera_.linearDepth(p) <= 0.0) return kInfinity;  // left through the camera plane
-    const dvec2 px = camera_.project(p);
+    const dvec3 c = c0 + cd * s;
+    if (c.z >= 0.0) return kInfinity;  // left through the camera plane
+    const dvec2 px = camera_.cameraSpaceToPixels(c);
     if (px.x < 0.0 || px.y < 0.0 || px.x >= width_ || px.y >= height_) return kInfinity;
     const int index = static_cast<int>(px.y) * width_ + static_cast<int>(px.x);
     if (index == startPixel) continue;
     const auto k = static_cast<std::size_t>(index);
     if (!std::isfinite(depth_[k])) continue;  // sky: nothing there
+    const dvec3 p = origin + direction * s;
     const dvec3 q(position_[0][k], position_[1][k], position_[2][k]);
     const dvec3 n(normal_[0][k], normal_[1][k], normal_[2][k]);
     if (glm::dot(n, p - q) < -AmbientOcclusionIntegrator::rayOffset(q)) return s;

@@ -26,6 +26,16 @@ class PinholeCamera {
   // Pixel coordinates of a direction (a point at infinity: the sky).
   [[nodiscard]] dvec2 projectDirection(const dvec3& direction) const;
 
+  // The same projection in two steps, for marching along a ray: world to camera space (x right,
+  // y up, looking down -z), then camera space to pixels (the minDepth rule as in project()).
+  [[nodiscard]] dvec3 toCameraSpace(const dvec3& world) const {
+    return glm::transpose(axes_) * (world - position_);
+  }
+  [[nodiscard]] dvec3 directionToCameraSpace(const dvec3& direction) const {
+    return glm::transpose(axes_) * direction;
+  }
+  [[nodiscard]] dvec2 cameraSpaceToPixels(const dvec3& c) const { return toPixels(c); }
+
   [[nodiscard]] const dvec3& position() const { return position_; }
   [[nodiscard]] double focalPixels() const { return focal_; }  // (height/2) / tan(fov_y/2)
   [[nodiscard]] dvec3 forward() const { return -axes_[2]; }

@@ -9,6 +9,8 @@
 #include <optional>
 #include <span>
 
+#include "app/pass_times.h"
+#include "app/resolution_option.h"
 #include "app/verbs.h"
 #include "core/error.h"
 #include "core/image_io.h"
@@ -78,30 +80,11 @@ Image gbufferOf(const ShadeMbArgs& a, std::string& name) {
     return readExr(a.scene);
   }
   Scene scene = loadScene(a.scene);
-  if (!a.resolution.empty()) {
-    const auto& r = a.resolution;
-    if (r.size() != 2 || r[0] < 1 || r[1] < 1 || r[0] > 16384 || r[1] > 16384) {
-      throw makeError("--resolution: expected WIDTH HEIGHT, each 1..16384");
-    }
-    scene.resolution = {r[0], r[1]};
-  }
+  if (const auto r = resolutionFrom(a.resolution)) scene.resolution = *r;
   name = scene.name;
   EmbreeDevice device;
   RayScene rays(scene, device);
   return renderGBuffer(rays);
-}
-
-// Per pass, the median over `runs` of its device time.
-std::vector<vk::PassTime> medianPassTimes(std::span<const MotionBlurRun> runs) {
-  std::vector<vk::PassTime> out = runs.front().passTimes;
-  for (std::size_t p = 0; p < out.size(); ++p) {
-    std::vector<double> ns;
-    for (const auto& r : runs) ns.push_back(r.passTimes[p].nanoseconds);
-    std::sort(ns.begin(), ns.end());
-    out[p].nanoseconds =
-        ns.size() % 2 ? ns[ns.size() / 2] : 0.5 * (ns[ns.size() / 2 - 1] + ns[ns.size() / 2]);
-  }
-  return out;
 }
 
 int runShadeMb(const ShadeMbArgs& a, const GlobalOptions& global) {
@@ -121,7 +104,7 @@ int runShadeMb(const ShadeMbArgs& a, const GlobalOptions& global) {
   std::vector<MotionBlurRun> runs;
   for (int i = 0; i < a.runs; ++i) runs.push_back(effect.run(inputs));
   const auto times =
-      medianPassTimes(runs.size() > 1 ? std::span(runs).subspan(1) : std::span(runs));
+      medianPassTimes<MotionBlurRun>(runs.size() > 1 ? std::span(runs).subspan(1) : std::span(runs));
   MotionBlurRun run = std::move(runs.back());
   run.passTimes = times;
   if (!run.health.clean()) spdlog::warn("{}: {}", name, run.health.describe());

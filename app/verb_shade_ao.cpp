@@ -9,6 +9,7 @@
 #include <optional>
 #include <span>
 
+#include "app/pass_times.h"
 #include "app/resolution_option.h"
 #include "app/verbs.h"
 #include "core/error.h"
@@ -105,19 +106,6 @@ AoEffectInputs inputsOf(const ShadeAoArgs& a, std::string& name) {
   return aoEffectInputs(renderGBuffer(rays), camera);
 }
 
-// Per pass, the median over `runs` of its device time.
-std::vector<vk::PassTime> medianPassTimes(std::span<const AoEffectRun> runs) {
-  std::vector<vk::PassTime> out = runs.front().passTimes;
-  for (std::size_t p = 0; p < out.size(); ++p) {
-    std::vector<double> ns;
-    for (const auto& r : runs) ns.push_back(r.passTimes[p].nanoseconds);
-    std::sort(ns.begin(), ns.end());
-    out[p].nanoseconds =
-        ns.size() % 2 ? ns[ns.size() / 2] : 0.5 * (ns[ns.size() / 2 - 1] + ns[ns.size() / 2]);
-  }
-  return out;
-}
-
 int runShadeAo(const ShadeAoArgs& a, const GlobalOptions& global) {
   const AoEffectSettings settings = settingsFrom(a);
   std::string name;
@@ -133,7 +121,7 @@ int runShadeAo(const ShadeAoArgs& a, const GlobalOptions& global) {
   // per-pass medians of the rest. Every run gives the same bits.
   std::vector<AoEffectRun> runs;
   for (int i = 0; i < a.runs; ++i) runs.push_back(effect.run(inputs));
-  const auto times = medianPassTimes(runs.size() > 1 ? std::span(runs).subspan(1) : std::span(runs));
+  const auto times = medianPassTimes<AoEffectRun>(runs.size() > 1 ? std::span(runs).subspan(1) : std::span(runs));
   AoEffectRun run = std::move(runs.back());
   run.passTimes = times;
   if (!run.health.clean()) spdlog::warn("{}: {}", name, run.health.describe());

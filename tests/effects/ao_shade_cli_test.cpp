@@ -2,13 +2,10 @@
 // tier (the emulated formats included), and bad knobs or inputs as errors naming the value.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 
 #include "core/image_io.h"
-#include "support/temp_dir.h"
+#include "support/run_binary.h"
 
 namespace fxt {
 namespace {
@@ -16,24 +13,8 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-struct Result {
-  int exitCode = -1;
-  std::string output;  // stdout and stderr together
-};
-
-// Runs the binary with the pipeline cache inside `dir`, never in the user's home.
-Result runFxtruth(const testing::TempDir& dir, const std::string& args) {
-  const std::string cmd = "XDG_CACHE_HOME=" + (dir / "cache").string() + " " + FXTRUTH_BINARY +
-                          " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
-  const int status = ::pclose(pipe);
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using testing::runFxtruth;
+using Result = testing::CommandResult;
 
 TEST(ShadeAoCli, WritesVisibilityAndPrintsEveryPassTime) {
   testing::TempDir dir;

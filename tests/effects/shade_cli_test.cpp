@@ -2,39 +2,20 @@
 // folder that does not compile (file:line, non-zero exit), bad knobs, and no Vulkan driver.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
 #include <cstdio>
 #include <fstream>
 
 #include "core/image_io.h"
-#include "support/temp_dir.h"
+#include "support/run_binary.h"
 
 namespace fxt {
 namespace {
 
 using ::testing::HasSubstr;
 
-struct Result {
-  int exitCode = -1;
-  std::string output;  // stdout and stderr together
-};
-
-// Runs the binary with the pipeline cache inside `dir`, never in the user's home.
-Result runFxtruth(const testing::TempDir& dir, const std::string& args,
-                  const std::string& env = "") {
-  const std::string cmd = "XDG_CACHE_HOME=" + (dir / "cache").string() + " " + env + " " +
-                          FXTRUTH_BINARY + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
-  const int status = ::pclose(pipe);
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using testing::runFxtruth;
+using Result = testing::CommandResult;
 
 TEST(ShadeCli, WritesTheResultAndPrintsEveryPassTime) {
   testing::TempDir dir;

@@ -119,13 +119,7 @@ int runShadeMb(const ShadeMbArgs& a, const GlobalOptions& global) {
              inputs.width(), inputs.height(), describe(settings), context.info().describe(),
              a.runs > 1 ? fmt::format("median of {} runs after a warm-up", a.runs - 1)
                         : std::string("one cold run"));
-  double total = 0.0;
-  for (const auto& t : run.passTimes) {
-    fmt::print("  {:<16} {:9.3f} ms\n", t.pass, t.nanoseconds * 1e-6);
-    total += t.nanoseconds;
-  }
-  if (run.passTimes.empty()) fmt::print("  (the device's queue has no timestamps)\n");
-  fmt::print("  {:<16} {:9.3f} ms\n-> {}\n", "total", total * 1e-6, path.string());
+  printPassTimes(run.passTimes, path);
   return 0;
 }
 

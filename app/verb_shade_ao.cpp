@@ -145,13 +145,7 @@ int runShadeAo(const ShadeAoArgs& a, const GlobalOptions& global) {
              surface, context.info().describe(),
              a.runs > 1 ? fmt::format("median of {} runs after a warm-up", a.runs - 1)
                         : std::string("one cold run"));
-  double total = 0.0;
-  for (const auto& t : run.passTimes) {
-    fmt::print("  {:<16} {:9.3f} ms\n", t.pass, t.nanoseconds * 1e-6);
-    total += t.nanoseconds;
-  }
-  if (run.passTimes.empty()) fmt::print("  (the device's queue has no timestamps)\n");
-  fmt::print("  {:<16} {:9.3f} ms\n-> {}\n", "total", total * 1e-6, path.string());
+  printPassTimes(run.passTimes, path);
   return 0;
 }
 

@@ -8,20 +8,11 @@
 #include "effects/vulkan/command_recorder.h"
 #include "effects/vulkan/gpu_buffer.h"
 #include "effects/vulkan/gpu_image.h"
+#include "effects/vulkan/read_grid.h"
 
 namespace fxt {
 
 namespace {
-
-template <typename Texel>
-TexelGrid<Texel> readGrid(const vk::CommandRecorder& commands, vk::Readback readback, int width,
-                          int height) {
-  TexelGrid<Texel> grid(width, height);
-  const auto bytes = commands.read(readback);
-  FXT_CHECK_EQ(bytes.size(), grid.texels.size() * sizeof(Texel));
-  std::memcpy(grid.texels.data(), bytes.data(), bytes.size());
-  return grid;
-}
 
 AoVariant checkedVariant(const AoEffectSettings& settings) {
   validate(settings);
@@ -123,7 +114,7 @@ AoEffectRun AoEffect::run(const AoEffectInputs& inputs, const AoRunOptions& opti
   }
   commands.submitAndWait();
 
-  const auto packed = readGrid<glm::vec2>(commands, finalBack, c.width, c.height);
+  const auto packed = vk::readGrid<glm::vec2>(commands, finalBack, c.width, c.height);
   result.visibility = TexelGrid<float>(c.width, c.height);
   result.mask = TexelGrid<float>(c.width, c.height);
   for (std::size_t i = 0; i < packed.texels.size(); ++i) {
@@ -132,11 +123,11 @@ AoEffectRun AoEffect::run(const AoEffectInputs& inputs, const AoRunOptions& opti
   }
   if (options.keepIntermediates) {
     AoIntermediates mid;
-    mid.atlas = readGrid<float>(commands, *atlasBack, p.atlas.width, p.atlas.height);
-    mid.normals = readGrid<glm::vec4>(commands, *normalsBack, c.width, c.height);
-    mid.gathered = readGrid<glm::vec2>(commands, *gatheredBack, c.width, c.height);
+    mid.atlas = vk::readGrid<float>(commands, *atlasBack, p.atlas.width, p.atlas.height);
+    mid.normals = vk::readGrid<glm::vec4>(commands, *normalsBack, c.width, c.height);
+    mid.gathered = vk::readGrid<glm::vec2>(commands, *gatheredBack, c.width, c.height);
     if (blur) {
-      mid.blurredX = readGrid<glm::vec2>(commands, *blurredXBack, c.width, c.height);
+      mid.blurredX = vk::readGrid<glm::vec2>(commands, *blurredXBack, c.width, c.height);
       mid.blurred = packed;
     }
     mid.stored = std::move(stored);

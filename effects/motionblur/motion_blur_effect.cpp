@@ -6,20 +6,11 @@
 
 #include "effects/vulkan/command_recorder.h"
 #include "effects/vulkan/gpu_image.h"
+#include "effects/vulkan/read_grid.h"
 
 namespace fxt {
 
 namespace {
-
-template <typename Texel>
-TexelGrid<Texel> readGrid(const vk::CommandRecorder& commands, vk::Readback readback, int width,
-                          int height) {
-  TexelGrid<Texel> grid(width, height);
-  const auto bytes = commands.read(readback);
-  FXT_CHECK_EQ(bytes.size(), grid.texels.size() * sizeof(Texel));
-  std::memcpy(grid.texels.data(), bytes.data(), bytes.size());
-  return grid;
-}
 
 MotionBlurVariant checkedVariant(const MotionBlurSettings& settings) {
   validate(settings);
@@ -97,7 +88,7 @@ MotionBlurRun MotionBlurEffect::run(const MotionBlurInputs& inputs,
   }
   commands.submitAndWait();
 
-  result.output = readGrid<glm::vec4>(commands, outputBack, c.width, c.height);
+  result.output = vk::readGrid<glm::vec4>(commands, outputBack, c.width, c.height);
   if (options.keepIntermediates) {
     result.intermediates =
         MotionBlurIntermediates{readGrid<glm::vec4>(commands, *packedBack, c.width, c.height),

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <cstring>
 #include <span>
 
 #include "effects/vulkan/command_recorder.h"

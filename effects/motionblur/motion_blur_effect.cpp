@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <cstring>
 
 #include "effects/vulkan/command_recorder.h"
 #include "effects/vulkan/gpu_image.h"

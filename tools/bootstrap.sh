@@ -1,11 +1,20 @@
 #!/usr/bin/env bash
 # Installs fxtruth's Debian 12 packages (when missing), then configures and builds with Ninja.
-# Used by both README commands; a quick no-op when everything is already there.
+# Used by both README commands; a quick no-op when everything is already there. `--tests` also
+# sets up what only the test suite needs (the Python venv of the FLIP parity test).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+with_tests=0
+for arg in "$@"; do
+  case "$arg" in
+    --tests) with_tests=1 ;;
+    *) echo "bootstrap: unknown option '$arg' (known: --tests)" >&2; exit 2 ;;
+  esac
+done
+
 PACKAGES=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git ca-certificates
   libembree-dev
   libopenimageio-dev openimageio-tools libopencv-core-dev
   libopenexr-dev
@@ -36,7 +45,7 @@ fi
 # Python side, tests only: NVIDIA's flip-evaluator 1.7 (and numpy, for its API) in a venv,
 # for the FLIP parity test of metrics/ (tests/metrics/run_flip_evaluator.py).
 pyenv=build/pyenv
-if ! "$pyenv/bin/python" -c 'import importlib.metadata as m, numpy, flip_evaluator
+if ((with_tests)) && ! "$pyenv/bin/python" -c 'import importlib.metadata as m, numpy, flip_evaluator
 assert m.version("flip-evaluator") == "1.7"' 2>/dev/null; then
   echo "bootstrap: installing flip-evaluator 1.7 into $pyenv"
   python3 -m venv "$pyenv"

@@ -49,7 +49,7 @@ fxtruth_test(pipeline_tests
   LIBS fxtruth::pipeline nlohmann_json::nlohmann_json)
 
 # metrics: known answers first; the FLIP parity test runs NVIDIA's flip-evaluator from the
-# Python venv that tools/bootstrap.sh makes (build/pyenv), and fails when it is missing.
+# Python venv that tools/bootstrap.sh --tests makes (build/pyenv), and fails when it is missing.
 set(FXTRUTH_FLIP_PYTHON "${PROJECT_SOURCE_DIR}/build/pyenv/bin/python" CACHE FILEPATH
     "Python with flip-evaluator 1.7, for the FLIP parity test")
 fxtruth_test(metrics_tests

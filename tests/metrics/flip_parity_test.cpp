@@ -1,5 +1,5 @@
 // FLIP parity: our LDR-FLIP against NVIDIA's flip-evaluator 1.7 (PyPI, installed into
-// build/pyenv by tools/bootstrap.sh) on varied 8-bit sRGB PNG pairs. The mean must agree to
+// build/pyenv by tools/bootstrap.sh --tests) on varied 8-bit sRGB PNG pairs. The mean must agree to
 // 1e-3; the per-pixel maps loosely (both are float pipelines written independently).
 // A missing evaluator fails the test: CI bootstraps it, so absence is a broken setup.
 #include <gtest/gtest.h>
@@ -186,7 +186,7 @@ TEST(FlipParity, MatchesNvidiaFlipEvaluator) {
   const fs::path python = evaluatorPython();
   ASSERT_TRUE(fs::exists(python))
       << "flip-evaluator's Python is missing at " << python
-      << ": run tools/bootstrap.sh (it installs flip-evaluator 1.7 into build/pyenv), or point "
+      << ": run tools/bootstrap.sh --tests (it installs flip-evaluator 1.7 into build/pyenv), or point "
          "FXTRUTH_FLIP_PYTHON at a Python that has it";
   testing::TempDir dir;
   const FlipSettings settings{pixelsPerDegree(ViewingConditions{}), ColorEncoding::kSrgb};

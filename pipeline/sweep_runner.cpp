@@ -257,6 +257,21 @@ ResultRow motionBlurRow(Session& session, const Scene& scene, const MbTruth& tru
   return row;
 }
 
+// A finished comparison from the row store, or `compute()` run now and stored: the one step
+// that makes a rerun, or a run after an interrupt, redo only what is missing.
+template <typename Compute>
+void addRow(Session& session, const std::string& key, SweepOutcome& outcome, Compute&& compute) {
+  if (auto stored = session.rows.load(key)) {
+    outcome.rows.add(std::move(*stored));
+    ++outcome.rowsReused;
+    return;
+  }
+  ResultRow row = compute();
+  session.rows.store(key, row);
+  outcome.rows.add(std::move(row));
+  ++outcome.rowsComputed;
+}
+
 std::string aoRowKey(const Session& session, const std::string& truthKey, const std::string& heightFieldKey,
                      const AoEffectSettings& s) {
   ContentHash h;
@@ -365,18 +380,12 @@ void runAo(Session& session, const Scene& scene, const RayScene& rays, const Ima
     const std::string key =
         aoRowKey(session, aoTruthKey(scene, truthSettings, j, AoReference::RayTraced),
                  heightField ? aoTruthKey(scene, truthSettings, j, AoReference::HeightField) : "", job.settings);
-    if (auto stored = session.rows.load(key)) {
-      outcome.rows.add(std::move(*stored));
-      ++outcome.rowsReused;
-      continue;
-    }
-    if (!inputs) inputs = aoEffectInputs(gbuffer, camera);
-    ResultRow row = aoRow(session, scene, gbuffer, truth.result.images[j],
-                          heightField ? &heightField->result.images[j] : nullptr, job.settings, *inputs,
-                          truth.fromCache, outcome);
-    session.rows.store(key, row);
-    outcome.rows.add(std::move(row));
-    ++outcome.rowsComputed;
+    addRow(session, key, outcome, [&] {
+      if (!inputs) inputs = aoEffectInputs(gbuffer, camera);
+      return aoRow(session, scene, gbuffer, truth.result.images[j],
+                   heightField ? &heightField->result.images[j] : nullptr, job.settings, *inputs,
+                   truth.fromCache, outcome);
+    });
   }
 }
 
@@ -420,16 +429,10 @@ void runScene(Session& session, const std::string& name, SweepOutcome& outcome) 
     const MotionBlurSettings settings =
         motionBlurSettingsFrom(spec.motionBlur[i], fmt::format("motion_blur[{}]", i));
     const std::string key = mbRowKey(session, truthKey, settings);
-    if (auto stored = session.rows.load(key)) {
-      outcome.rows.add(std::move(*stored));
-      ++outcome.rowsReused;
-      continue;
-    }
-    if (!inputs) inputs = motionBlurInputs(truth.sharp);
-    ResultRow row = motionBlurRow(session, scene, truth, settings, *inputs, outcome);
-    session.rows.store(key, row);
-    outcome.rows.add(std::move(row));
-    ++outcome.rowsComputed;
+    addRow(session, key, outcome, [&] {
+      if (!inputs) inputs = motionBlurInputs(truth.sharp);
+      return motionBlurRow(session, scene, truth, settings, *inputs, outcome);
+    });
   }
 }
 

@@ -112,12 +112,7 @@ Image motionBlurImage(const MotionBlurEffect& effect, const MotionBlurRun& run) 
   meta["device"] = effect.device().describe();
   meta["shaders"] = effect.shaderRoot().string();
   meta["version"] = FXTRUTH_VERSION;
-  double total = 0.0;
-  for (const auto& t : run.passTimes) {
-    meta["time_ns." + t.pass] = fmt::format("{:.0f}", t.nanoseconds);
-    total += t.nanoseconds;
-  }
-  if (!run.passTimes.empty()) meta["time_ns.total"] = fmt::format("{:.0f}", total);
+  vk::recordPassTimes(run.passTimes, meta);
   if (!run.health.clean()) meta["input_replaced"] = run.health.describe();
   return image;
 }

@@ -68,4 +68,13 @@ std::vector<PassTime> TimestampPool::results() const {
   return out;
 }
 
+void recordPassTimes(const std::vector<PassTime>& times, std::map<std::string, std::string>& metadata) {
+  double total = 0.0;
+  for (const auto& t : times) {
+    metadata["time_ns." + t.pass] = fmt::format("{:.0f}", t.nanoseconds);
+    total += t.nanoseconds;
+  }
+  if (!times.empty()) metadata["time_ns.total"] = fmt::format("{:.0f}", total);
+}
+
 }  // namespace fxt::vk

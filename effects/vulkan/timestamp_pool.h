@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -42,5 +43,9 @@ class TimestampPool {
   std::vector<std::string> passes_;
   bool open_ = false;
 };
+
+// Writes `time_ns.<pass>` for each pass and `time_ns.total` into an image's metadata, so a
+// result file carries what it cost.
+void recordPassTimes(const std::vector<PassTime>& times, std::map<std::string, std::string>& metadata);
 
 }  // namespace fxt::vk

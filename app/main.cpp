@@ -1,4 +1,6 @@
 // fxtruth: ray-traced ground truth for screen-space ambient occlusion and motion blur.
+// Exit codes, the same for every verb: 0 success (a gate: pass), 1 a gate's regression,
+// 2 bad input (parse errors included), 3 internal error.
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
 
@@ -14,7 +16,10 @@ int main(int argc, char** argv) {
                "ambient occlusion and motion blur."};
   app.set_version_flag("--version", std::string(FXTRUTH_VERSION));
   app.require_subcommand(1);
+  // Global options may come before or after the verb (`fxtruth run --shaders DIR`).
+  app.fallthrough();
   fxt::app::GlobalOptions global;
+  global.commandLine.assign(argv, argv + argc);
   app.add_option("--threads", global.threads, "Worker threads (0: all cores)")
       ->check(CLI::Range(0, 1024));
   app.add_flag("-q,--quiet", global.quiet, "No progress output");
@@ -32,10 +37,13 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every other parse error is bad input: exit 2, like any other.
+    return app.exit(e) == 0 ? 0 : 2;
   }
   spdlog::set_pattern("%^%l%$: %v");
-  spdlog::set_level(global.verbose ? spdlog::level::debug : spdlog::level::info);
+  spdlog::set_level(global.verbose ? spdlog::level::debug
+                   : global.quiet ? spdlog::level::warn
+                                  : spdlog::level::info);
   fxt::Progress::setQuiet(global.quiet);
   std::unique_ptr<tbb::global_control> threads;
   if (global.threads > 0) {

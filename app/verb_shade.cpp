@@ -9,12 +9,15 @@
 #include <optional>
 #include <span>
 
+#include "app/knob_options.h"
 #include "app/pass_times.h"
 #include "app/resolution_option.h"
 #include "app/verbs.h"
 #include "core/error.h"
+#include "core/file_name.h"
 #include "core/image_io.h"
 #include "effects/motionblur/motion_blur_effect.h"
+#include "effects/motionblur/motion_blur_knob_table.h"
 #include "effects/vulkan/glsl_compiler.h"
 #include "effects/vulkan/vulkan_context.h"
 #include "groundtruth/gbuffer.h"
@@ -24,48 +27,17 @@ namespace fxt::app {
 
 namespace {
 
-// Unset options keep the tier's value.
 struct ShadeMbArgs {
   std::string scene;
   std::string tier = "current-gen";
-  std::optional<int> taps;
-  std::optional<double> maxRadius;
-  std::optional<double> tileSize;
-  std::string radiusUnit = "px";
-  std::optional<std::string> jitter;
-  std::optional<double> softDepthExtent;
-  std::optional<double> centerWeight;
-  std::optional<std::string> velocityEncoding;
-  std::optional<bool> branchOnVelocity;
-  std::optional<bool> alternateVelocities;
+  std::shared_ptr<GivenKnobs> knobs = std::make_shared<GivenKnobs>();  // unset ones keep the tier's
   std::vector<int> resolution;
   std::string output = "out";
   int runs = 3;
 };
 
 MotionBlurSettings settingsFrom(const ShadeMbArgs& a) {
-  MotionBlurSettings s = motionBlurTier(a.tier);
-  const ScreenUnit unit = parseUnit(a.radiusUnit);
-  bool custom = false;
-  // Sets `field` to convert(*option) when the option was given.
-  const auto take = [&custom](auto& field, const auto& option, auto convert) {
-    if (!option) return;
-    field = convert(*option);
-    custom = true;
-  };
-  const auto same = [](const auto& v) { return v; };
-  const auto length = [unit](double v) { return ScreenLength{v, unit}; };
-  take(s.taps, a.taps, same);
-  take(s.maxRadius, a.maxRadius, length);
-  take(s.tileSize, a.tileSize, length);
-  take(s.jitter, a.jitter, [](const std::string& v) { return parseJitter(v); });
-  take(s.softDepthExtent, a.softDepthExtent, same);
-  take(s.centerWeight, a.centerWeight, same);
-  take(s.velocityEncoding, a.velocityEncoding,
-       [](const std::string& v) { return parseEncoding(v); });
-  take(s.branchOnVelocity, a.branchOnVelocity, same);
-  take(s.alternateVelocities, a.alternateVelocities, same);
-  if (custom) s.name = a.tier + "-custom";
+  MotionBlurSettings s = settingsFromKnobs(motionBlurKnobTable(), motionBlurTier(a.tier), a.tier, *a.knobs);
   validate(s);
   return s;
 }
@@ -110,11 +82,13 @@ int runShadeMb(const ShadeMbArgs& a, const GlobalOptions& global) {
   if (!run.health.clean()) spdlog::warn("{}: {}", name, run.health.describe());
 
   const auto path =
-      std::filesystem::path(a.output) / fmt::format("{}.mb.{}.exr", name, settings.name);
+      std::filesystem::path(a.output) / fmt::format("{}.mb.{}.exr", safeFileStem(name),
+                                                           safeFileStem(a.knobs->empty() ? a.tier : a.tier + "-custom"));
   Image result = motionBlurImage(effect, run);
   result.metadata()["scene"] = name;
   writeExr(result, path);
 
+  if (global.quiet) return 0;
   fmt::print("{} {}x{}, motion blur {}\n  on {}\n  device time per pass, {}:\n", name,
              inputs.width(), inputs.height(), describe(settings), context.info().describe(),
              a.runs > 1 ? fmt::format("median of {} runs after a warm-up", a.runs - 1)
@@ -140,23 +114,7 @@ void addShadeVerb(CLI::App& app, VerbRun& run, const GlobalOptions& global) {
   mb->add_option("--tier", a->tier, "Preset of every knob (the seed's table)")
       ->check(CLI::IsMember(motionBlurTierNames()))
       ->capture_default_str();
-  mb->add_option("--taps", a->taps, "Taps per pixel, center included (odd, 3..63)");
-  mb->add_option("--max-radius", a->maxRadius, "Longest blur, in --radius-unit");
-  mb->add_option("--tile-size", a->tileSize,
-                 "TileMax tile side, in --radius-unit (default: max radius)");
-  mb->add_option(
-        "--radius-unit", a->radiusUnit,
-        "Unit of --max-radius and --tile-size: px, or height (fraction of the image height)")
-      ->capture_default_str();
-  mb->add_option("--jitter", a->jitter, "none | checkerboard | random-4x4");
-  mb->add_option("--soft-depth-extent", a->softDepthExtent,
-                 "Depth ramp of the fore/background test (depth units)");
-  mb->add_option("--center-weight", a->centerWeight, "Scale of the center tap's weight (0, 1e6]");
-  mb->add_option("--velocity-encoding", a->velocityEncoding, "float | unorm16 | unorm8");
-  mb->add_option("--branch-on-velocity", a->branchOnVelocity,
-                 "Skip still neighborhoods (true/false)");
-  mb->add_option("--alternate-velocities", a->alternateVelocities,
-                 "Every other tap along v_C (true/false)");
+  addKnobOptions(mb, motionBlurKnobTable(), a->knobs);
   mb->add_option("--resolution", a->resolution, "Override the scene's WIDTH HEIGHT")->expected(2);
   mb->add_option("-o,--output", a->output, "Output folder")->capture_default_str();
   mb->add_option("--runs", a->runs, "Runs (the same bits each); times: medians after the first")

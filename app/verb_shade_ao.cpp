@@ -9,12 +9,15 @@
 #include <optional>
 #include <span>
 
+#include "app/knob_options.h"
 #include "app/pass_times.h"
 #include "app/resolution_option.h"
 #include "app/verbs.h"
 #include "core/error.h"
+#include "core/file_name.h"
 #include "core/image_io.h"
 #include "effects/ao/ao_effect.h"
+#include "effects/ao/ao_knob_table.h"
 #include "effects/vulkan/glsl_compiler.h"
 #include "effects/vulkan/vulkan_context.h"
 #include "groundtruth/gbuffer.h"
@@ -24,61 +27,17 @@ namespace fxt::app {
 
 namespace {
 
-// Unset options keep the tier's value.
 struct ShadeAoArgs {
   std::string scene;
   std::string tier = "current-gen";
-  std::optional<int> taps;
-  std::optional<bool> mirrored;
-  std::optional<double> radius;
-  std::optional<double> pixelClamp;
-  bool noPixelClamp = false;
-  std::optional<double> bias;
-  std::optional<double> intensity;
-  std::optional<double> turns;
-  std::optional<bool> rotation;
-  std::optional<int> mipLevels;
-  std::optional<int> mipOffset;
-  std::optional<std::string> falloff;
-  std::optional<std::string> normals;
-  std::optional<int> blurRadius;
-  std::optional<double> blurSensitivity;
-  std::optional<std::string> depthFormat;
-  std::optional<bool> reversedZ;
-  std::optional<std::string> normalEncoding;
+  std::shared_ptr<GivenKnobs> knobs = std::make_shared<GivenKnobs>();  // unset ones keep the tier's
   std::vector<int> resolution;
   std::string output = "out";
   int runs = 3;
 };
 
 AoEffectSettings settingsFrom(const ShadeAoArgs& a) {
-  AoEffectSettings s = aoTier(a.tier);
-  bool custom = false;
-  const auto take = [&custom](auto& field, const auto& option) {
-    if (!option) return;
-    field = *option;
-    custom = true;
-  };
-  take(s.taps, a.taps);
-  take(s.mirroredTaps, a.mirrored);
-  take(s.radius, a.radius);
-  if (a.pixelClamp && a.noPixelClamp) throw makeError("--pixel-clamp and --no-pixel-clamp: pick one");
-  if (a.pixelClamp) s.pixelClamp = *a.pixelClamp, custom = true;
-  if (a.noPixelClamp) s.pixelClamp.reset(), custom = true;
-  if (a.bias) s.bias = *a.bias, custom = true;
-  take(s.intensity, a.intensity);
-  if (a.turns) s.spiralTurns = *a.turns, custom = true;
-  take(s.randomRotation, a.rotation);
-  take(s.mipLevels, a.mipLevels);
-  take(s.mipOffsetLog2, a.mipOffset);
-  if (a.falloff) s.falloff = parseFalloff(*a.falloff), custom = true;
-  if (a.normals) s.normalSource = parseNormalSource(*a.normals), custom = true;
-  take(s.blurRadius, a.blurRadius);
-  take(s.blurDepthSensitivity, a.blurSensitivity);
-  if (a.depthFormat) s.depthFormat = parseDepthFormat(*a.depthFormat), custom = true;
-  take(s.reversedZ, a.reversedZ);
-  if (a.normalEncoding) s.normalEncoding = parseNormalEncoding(*a.normalEncoding), custom = true;
-  if (custom) s.name = a.tier + "-custom";
+  AoEffectSettings s = settingsFromKnobs(aoKnobTable(), aoTier(a.tier), a.tier, *a.knobs);
   validate(s);
   return s;
 }
@@ -126,7 +85,8 @@ int runShadeAo(const ShadeAoArgs& a, const GlobalOptions& global) {
   run.passTimes = times;
   if (!run.health.clean()) spdlog::warn("{}: {}", name, run.health.describe());
 
-  const auto path = std::filesystem::path(a.output) / fmt::format("{}.ao.{}.exr", name, settings.name);
+  const auto path = std::filesystem::path(a.output) / fmt::format("{}.ao.{}.exr", safeFileStem(name),
+                                                           safeFileStem(a.knobs->empty() ? a.tier : a.tier + "-custom"));
   Image result = aoEffectImage(effect, run);
   result.metadata()["scene"] = name;
   writeExr(result, path);
@@ -138,6 +98,7 @@ int runShadeAo(const ShadeAoArgs& a, const GlobalOptions& global) {
     sum += run.visibility.texels[i];
     ++surface;
   }
+  if (global.quiet) return 0;
   fmt::print("{} {}x{}, ao {}\n  spiral turns {:g}, mip levels {}; mean V {:.4f} over {} surface pixels\n"
              "  on {}\n  device time per pass, {}:\n",
              name, inputs.width(), inputs.height(), describe(settings), run.params.kernel.spiralTurns,
@@ -161,25 +122,7 @@ void addShadeAoCommand(CLI::App& shade, VerbRun& run, const GlobalOptions& globa
   ao->add_option("--tier", a->tier, "Preset of every knob (the seed's table)")
       ->check(CLI::IsMember(aoTierNames()))
       ->capture_default_str();
-  ao->add_option("--taps", a->taps, "Depth reads per pixel, 1..64 (even when mirrored)");
-  ao->add_option("--mirrored", a->mirrored, "Mirror each spiral tap through the center (true/false)");
-  ao->add_option("--radius", a->radius, "AO radius, world units");
-  ao->add_option("--pixel-clamp", a->pixelClamp, "Longest screen radius, px");
-  ao->add_flag("--no-pixel-clamp", a->noPixelClamp, "No screen-radius clamp");
-  ao->add_option("--bias", a->bias, "Falloff bias, [0, 1) (default: the falloff's)");
-  ao->add_option("--intensity", a->intensity, "V = 1 - intensity * normalized sum, [0, 1000]");
-  ao->add_option("--turns", a->turns, "Spiral turns (default: chosen for the tap count)");
-  ao->add_option("--rotation", a->rotation, "Rotate the spiral per pixel (true/false)");
-  ao->add_option("--mip-levels", a->mipLevels, "Depth pyramid levels, 1 (full resolution) .. 16");
-  ao->add_option("--mip-offset", a->mipOffset, "SAO's q: level = floor(log2 ssR) - q, 0..10");
-  ao->add_option("--falloff", a->falloff, "seed | alchemy | sao");
-  ao->add_option("--normals", a->normals, "gbuffer | depth (derived from the depth buffer)");
-  ao->add_option("--blur-radius", a->blurRadius, "Bilateral blur taps per side, px, 0..16");
-  ao->add_option("--blur-sensitivity", a->blurSensitivity,
-                 "Blur tap weight 0 at a relative depth difference of 1 / this");
-  ao->add_option("--depth-format", a->depthFormat, "linear | d24 | d32f (emulated depth buffer)");
-  ao->add_option("--reversed-z", a->reversedZ, "Reversed device depth (true/false; d24 / d32f)");
-  ao->add_option("--normal-encoding", a->normalEncoding, "float | oct8 (emulated normal target)");
+  addKnobOptions(ao, aoKnobTable(), a->knobs);
   ao->add_option("--resolution", a->resolution, "Override the scene's WIDTH HEIGHT")->expected(2);
   ao->add_option("-o,--output", a->output, "Output folder")->capture_default_str();
   ao->add_option("--runs", a->runs, "Runs (the same bits each); times: medians after the first")

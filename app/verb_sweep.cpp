@@ -2,6 +2,7 @@
 // reusing the store; tidy tables, Pareto fronts and a summary under the output folder.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <memory>
 
 #include "app/resolution_option.h"
@@ -31,21 +32,27 @@ int runSweepVerb(const SweepArgs& a, const GlobalOptions& global) {
   options.device = global.device;
   options.shaders = global.shaders;
   options.images = !a.noImages;
+  options.commandLine = global.commandLine;
   if (a.dryRun) {
     fmt::print("plan of '{}' (cache {}):\n", spec.name, options.cache.string());
-    for (const auto& step : planSweep(spec, options)) {
-      fmt::print("  {:<14} {:<44} {}\n", step.scene, step.job, step.status);
-    }
+    const auto steps = planSweep(spec, options);
+    for (const auto& step : steps) fmt::print("  {:<14} {:<44} {}\n", step.scene, step.job, step.status);
+    const auto rows = std::count_if(steps.begin(), steps.end(),
+                                    [](const PlanStep& s) { return s.job.rfind("shade+compare", 0) == 0; });
+    if (rows == 0) throw makeError("sweep '{}': the plan has no rows", spec.name);
     return 0;
   }
   const SweepOutcome outcome = runSweep(spec, options);
+  if (global.quiet) return 0;
   fmt::print("{}", formatSummaryTable(outcome.rows));
   fmt::print("\n{} rows ({} computed, {} reused); ground truth {} computed, {} from the cache; "
              "{:.1f} s (ground truth {:.1f} s, shaders {:.1f} s, metrics {:.1f} s)\n",
              outcome.rows.rows().size(), outcome.rowsComputed, outcome.rowsReused,
              outcome.truthComputed, outcome.truthReused, outcome.totalSeconds,
              outcome.groundTruthSeconds, outcome.shaderSeconds, outcome.metricSeconds);
-  fmt::print("-> {}/results.csv, results.json, pareto.csv, summary.md\n", options.output.string());
+  fmt::print("-> {}/: results.csv (wide), results_long.csv (tidy), results_ao.csv, "
+             "results_motion_blur.csv, results.json, run.json, pareto.csv, summary.md\n",
+             options.output.string());
   return 0;
 }
 

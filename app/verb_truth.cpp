@@ -29,7 +29,7 @@ struct TruthAoArgs {
   bool heightField = false;
   std::vector<int> resolution;
   std::string output = "out";
-  std::string cache = "out/cache";
+  std::string cache;  // empty: OUTPUT/cache, as run and sweep
   bool noCache = false;
   bool png = false;
 };
@@ -86,7 +86,10 @@ int runTruthAo(const TruthAoArgs& a) {
     fmt::print("note: scene '{}' does not ask for AO; computing it because you asked\n", scene.name);
   }
   std::unique_ptr<GroundTruthCache> cache;
-  if (!a.noCache) cache = std::make_unique<GroundTruthCache>(a.cache);
+  if (!a.noCache) {
+    cache = std::make_unique<GroundTruthCache>(a.cache.empty() ? std::filesystem::path(a.output) / "cache"
+                                                               : std::filesystem::path(a.cache));
+  }
   EmbreeDevice device;
   RayScene rays(scene, device);
   report(scene, "ao", settings, computeAoTruth(rays, settings, AoReference::RayTraced, cache.get()),
@@ -122,7 +125,7 @@ void addTruthVerb(CLI::App& app, VerbRun& run) {
   ao->add_flag("--heightfield", a->heightField, "Also the height-field reference (the depth buffer alone)");
   ao->add_option("--resolution", a->resolution, "Override the scene's WIDTH HEIGHT")->expected(2);
   ao->add_option("-o,--output", a->output, "Output folder")->capture_default_str();
-  ao->add_option("--cache", a->cache, "Ground-truth cache folder")->capture_default_str();
+  ao->add_option("--cache", a->cache, "Ground-truth cache folder (default: OUTPUT/cache)");
   ao->add_flag("--no-cache", a->noCache, "Neither read nor write the cache");
   ao->add_flag("--png", a->png, "Also write V as PNG");
   ao->callback([&run, a] { run = [a] { return runTruthAo(*a); }; });

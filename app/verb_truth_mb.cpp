@@ -29,7 +29,7 @@ struct TruthMbArgs {
   std::uint32_t seed = 0;
   std::vector<int> resolution;
   std::string output = "out";
-  std::string cache = "out/cache";
+  std::string cache;  // empty: OUTPUT/cache, as run and sweep
   bool noCache = false;
   bool png = false;
 };
@@ -108,7 +108,10 @@ int runTruthMb(const TruthMbArgs& a) {
                scene.name);
   }
   std::unique_ptr<GroundTruthCache> cache;
-  if (!a.noCache) cache = std::make_unique<GroundTruthCache>(a.cache);
+  if (!a.noCache) {
+    cache = std::make_unique<GroundTruthCache>(a.cache.empty() ? std::filesystem::path(a.output) / "cache"
+                                                               : std::filesystem::path(a.cache));
+  }
   EmbreeDevice device;
   RayScene rays(scene, device);
   report(scene, computeMbTruth(rays, settings, cache.get()), a.output, a.png);
@@ -137,7 +140,7 @@ void addTruthMbCommand(CLI::App& truth, VerbRun& run) {
   mb->add_option("--seed", a->seed, "Seed of every scramble")->capture_default_str();
   mb->add_option("--resolution", a->resolution, "Override the scene's WIDTH HEIGHT")->expected(2);
   mb->add_option("-o,--output", a->output, "Output folder")->capture_default_str();
-  mb->add_option("--cache", a->cache, "Ground-truth cache folder")->capture_default_str();
+  mb->add_option("--cache", a->cache, "Ground-truth cache folder (default: OUTPUT/cache)");
   mb->add_flag("--no-cache", a->noCache, "Neither read nor write the cache");
   mb->add_flag("--png", a->png, "Also write the blurred and the sharp color as PNG");
   mb->callback([&run, a] { run = [a] { return runTruthMb(*a); }; });

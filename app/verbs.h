@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace fxt::app {
 
@@ -17,6 +19,7 @@ struct GlobalOptions {
   bool verbose = false;
   std::string device;   // Vulkan device for the shaders: "" (lavapipe), an index, or part of a name
   std::string shaders;  // shader folder to compile from; "" : the source tree's shaders/
+  std::vector<std::string> commandLine;  // argv, recorded with results
 };
 
 void addScenesVerb(CLI::App& app, VerbRun& run);

@@ -6,11 +6,13 @@ add_library(fxtruth_core
   progress.cpp
   sampling.cpp
   content_hash.cpp
+  knob_table.cpp
+  file_name.cpp
 )
 add_library(fxtruth::core ALIAS fxtruth_core)
 target_include_directories(fxtruth_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fxtruth_core
-  PUBLIC glm::glm fmt::fmt spdlog::spdlog
+  PUBLIC glm::glm fmt::fmt spdlog::spdlog nlohmann_json::nlohmann_json
   PRIVATE OpenImageIO::OpenImageIO fxtruth_warnings)
 target_compile_definitions(fxtruth_core PUBLIC GLM_ENABLE_EXPERIMENTAL
                            FXTRUTH_VERSION="${PROJECT_VERSION}")

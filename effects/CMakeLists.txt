@@ -18,6 +18,7 @@ add_library(fxtruth_effects
   vulkan/timestamp_pool.cpp
   vulkan/glsl_compiler.cpp
   motionblur/motion_blur_settings.cpp
+  motionblur/motion_blur_knob_table.cpp
   motionblur/motion_blur_params.cpp
   motionblur/motion_blur_inputs.cpp
   motionblur/motion_blur_twin.cpp
@@ -28,6 +29,7 @@ add_library(fxtruth_effects
   motionblur/reconstruction_pass.cpp
   motionblur/motion_blur_effect.cpp
   ao/ao_settings.cpp
+  ao/ao_knob_table.cpp
   ao/ao_camera.cpp
   ao/ao_kernel.cpp
   ao/depth_mip_atlas.cpp

@@ -9,10 +9,16 @@ add_library(fxtruth_pipeline
   sweep_spec.cpp
   row_store.cpp
   versions.cpp
+  row_keys.cpp
+  row_columns.cpp
+  sweep_session.cpp
+  sweep_plan.cpp
+  effect_rows.cpp
+  sweep_outputs.cpp
   sweep_runner.cpp
 )
 add_library(fxtruth::pipeline ALIAS fxtruth_pipeline)
 target_link_libraries(fxtruth_pipeline
   PUBLIC fxtruth::groundtruth fxtruth::effects fxtruth::metrics fxtruth::scenes fxtruth::core
          nlohmann_json::nlohmann_json
-  PRIVATE fxtruth_warnings)
+  PRIVATE TBB::tbb fxtruth_warnings)

@@ -65,7 +65,9 @@ std::string formatCell(const Cell& cell) {
         } else if constexpr (std::is_same_v<T, bool>) {
           return v ? "true" : "false";
         } else if constexpr (std::is_same_v<T, double>) {
-          return std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string();
+          if (std::isnan(v)) return std::string();
+          if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+          return fmt::format("{}", v);
         } else {
           return std::to_string(v);
         }
@@ -110,7 +112,9 @@ void ResultTable::writeCsv(const fs::path& path) const {
   writeAtomically(path, text);
 }
 
-void ResultTable::writeJson(const fs::path& path) const {
+void writeTextAtomically(const fs::path& path, const std::string& text) { writeAtomically(path, text); }
+
+void ResultTable::writeJson(const fs::path& path, const nlohmann::json& run) const {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& row : rows_) {
     nlohmann::json o = nlohmann::json::object();
@@ -128,7 +132,7 @@ void ResultTable::writeJson(const fs::path& path) const {
     }
     out.push_back(std::move(o));
   }
-  writeAtomically(path, out.dump(1) + "\n");
+  writeAtomically(path, nlohmann::json{{"run", run}, {"rows", std::move(out)}}.dump(1) + "\n");
 }
 
 std::vector<std::size_t> paretoFront(const std::vector<ResultRow>& rows, const std::string& error,

@@ -2,6 +2,8 @@
 // CSV (pandas/spreadsheets read it directly) and JSON (an array of objects).
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -31,10 +33,11 @@ class ResultTable {
   [[nodiscard]] const std::vector<ResultRow>& rows() const { return rows_; }
   [[nodiscard]] std::vector<std::string> columns() const;
 
-  // Atomic writes (temporary file + rename). Missing cells are empty in CSV, absent in JSON;
-  // non-finite numbers are written as empty / null, never as "nan".
+  // Atomic writes (temporary file + rename). Missing cells and NaN are empty in CSV; infinities
+  // are "inf" / "-inf" (what pandas reads as float infinities), never "nan". JSON: an object
+  // {"run": run, "rows": [one object per row]}, NaN and infinities as null.
   void writeCsv(const std::filesystem::path& path) const;
-  void writeJson(const std::filesystem::path& path) const;
+  void writeJson(const std::filesystem::path& path, const nlohmann::json& run) const;
 
  private:
   std::vector<ResultRow> rows_;
@@ -46,6 +49,11 @@ class ResultTable {
 std::vector<std::size_t> paretoFront(const std::vector<ResultRow>& rows, const std::string& error,
                                      const std::string& cost);
 
-std::string formatCell(const Cell& cell);  // numbers with up to 6 significant digits
+// Numbers in their shortest exact (round-trip) form: a table read back gives the same bits.
+std::string formatCell(const Cell& cell);
+
+// Writes `text` to `path` through a temporary file and a rename: readers see the old file or
+// the whole new one, never a part.
+void writeTextAtomically(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace fxt

@@ -1,32 +1,20 @@
-// Runs a sweep as a plan: per scene, the G-buffer, the ground truth of each effect the scene
-// asks for (from the cache when it is there), then each shader setting and its comparison
-// (from the row store when it is there). Writes tidy tables, the Pareto fronts, images and a
-// summary; a rerun after an interrupt redoes only what is missing.
+// Runs a sweep's plan (sweep_plan.h): per scene, the G-buffer, the ground truth of each effect
+// the scene asks for at each budget (from the cache when it is there), then each row job (from
+// the row store when it is there). Writes the tables, Pareto fronts, run.json, images and a
+// summary (sweep_outputs.h); a rerun after an interrupt redoes only what is missing.
 #pragma once
 
-#include <filesystem>
 #include <string>
+#include <vector>
 
 #include "pipeline/result_table.h"
+#include "pipeline/sweep_plan.h"
+#include "pipeline/sweep_session.h"
 #include "pipeline/sweep_spec.h"
 
 namespace fxt {
 
-struct RunOptions {
-  std::filesystem::path output = "out";        // tables, images, summary.md
-  std::filesystem::path cache = "out/cache";   // ground truth and finished rows
-  std::string device;                          // Vulkan device ("" = lavapipe)
-  std::filesystem::path shaders;               // shader folder ("" = the built-in one)
-  bool images = true;                          // shader outputs and error maps as EXR
-};
-
-struct PlanStep {
-  std::string scene;
-  std::string job;     // "gbuffer", "truth ao", "truth ao-heightfield", "truth mb", "shade+compare ..."
-  std::string status;  // "cached", "to run", "skipped: ..."
-};
-
-// What a run would do, with what the cache already holds. Loads scenes; traces nothing.
+// What a run would do, with what the store already holds. Loads scenes; traces nothing.
 std::vector<PlanStep> planSweep(const SweepSpec& spec, const RunOptions& options);
 
 struct SweepOutcome {
@@ -42,6 +30,7 @@ struct SweepOutcome {
   int truthReused = 0;
 };
 
+// Throws fxt::Error when the plan has no rows (a spec that runs nothing is a mistake, not a pass).
 SweepOutcome runSweep(const SweepSpec& spec, const RunOptions& options);
 
 // The readable table of a run: scene, effect, setting, radius, taps, RMSE, FLIP, bias, ms.

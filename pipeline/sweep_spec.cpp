@@ -1,5 +1,6 @@
 #include "pipeline/sweep_spec.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -14,9 +15,34 @@ using nlohmann::json;
 
 namespace {
 
-void readAoTruth(const json& v, const std::string& where, SweepSpec& spec) {
+// The truth object with every budget field given as an array expanded into the grid of its
+// combinations (setting_grid.h); `scalars` are read once and may not vary.
+std::vector<nlohmann::json> budgetGrid(const json& v, const std::string& where,
+                                       const std::vector<std::string>& scalars) {
+  if (!v.is_object()) throw makeError("{}: expected an object", where);
+  json varying = json::object();
+  for (const auto& [key, value] : v.items()) {
+    const bool scalar = std::find(scalars.begin(), scalars.end(), key) != scalars.end();
+    if (scalar && value.is_array()) {
+      throw makeError("{}.{}: a single value: it is not a budget axis", where, key);
+    }
+    if (!scalar) varying[key] = value;
+  }
+  std::vector<json> out;
+  for (const EffectSetting& s : expandSettings(varying, where)) {
+    json one = json::object();
+    for (const auto& [key, value] : s.knobs) one[key] = value;
+    for (const auto& key : scalars) {
+      if (v.contains(key)) one[key] = v[key];
+    }
+    out.push_back(std::move(one));
+  }
+  return out;
+}
+
+AoSettings readAoTruth(const json& v, const std::string& where, bool& heightField) {
   JsonFields f(v, where);
-  AoSettings& s = spec.aoTruth;
+  AoSettings s;
   s.targetStderr = f.number("target_stderr", s.targetStderr);
   s.minSamples = f.integer("min_samples", s.minSamples);
   s.maxSamples = f.integer("max_samples", s.maxSamples);
@@ -24,18 +50,19 @@ void readAoTruth(const json& v, const std::string& where, SweepSpec& spec) {
   s.seed = static_cast<std::uint32_t>(f.integer("seed", 0));
   if (f.has("sampler")) s.sampler = parseAoSampler(f.string("sampler"));
   if (f.has("weighting")) s.weighting = parseAoWeighting(f.string("weighting"));
-  spec.heightField = f.boolean("heightfield", spec.heightField);
+  heightField = f.boolean("heightfield", heightField);
   f.rejectUnknown();
   try {
     s.validate();
   } catch (const Error& e) {
     throw makeError("{}: {}", where, e.what());
   }
+  return s;
 }
 
-void readMbTruth(const json& v, const std::string& where, SweepSpec& spec) {
+MbSettings readMbTruth(const json& v, const std::string& where) {
   JsonFields f(v, where);
-  MbSettings& s = spec.mbTruth;
+  MbSettings s;
   if (f.has("exposure")) s.exposure = f.number("exposure");
   s.targetStderr = f.number("target_stderr", s.targetStderr);
   s.minSamples = f.integer("min_samples", s.minSamples);
@@ -49,6 +76,7 @@ void readMbTruth(const json& v, const std::string& where, SweepSpec& spec) {
   } catch (const Error& e) {
     throw makeError("{}: {}", where, e.what());
   }
+  return s;
 }
 
 }  // namespace
@@ -84,12 +112,28 @@ SweepSpec parseSweepSpec(const std::string& text, const fs::path& file) {
   }
   if (const json* truth = top.value("truth")) {
     JsonFields t(*truth, top.at("truth"));
-    if (const json* ao = t.value("ao")) readAoTruth(*ao, t.at("ao"), spec);
-    if (const json* mb = t.value("motion_blur")) readMbTruth(*mb, t.at("motion_blur"), spec);
+    if (const json* ao = t.value("ao")) {
+      spec.aoTruths.clear();
+      for (const json& budget : budgetGrid(*ao, t.at("ao"), {"heightfield"})) {
+        spec.aoTruths.push_back(readAoTruth(budget, t.at("ao"), spec.heightField));
+      }
+    }
+    if (const json* mb = t.value("motion_blur")) {
+      spec.mbTruths.clear();
+      for (const json& budget : budgetGrid(*mb, t.at("motion_blur"), {"exposure"})) {
+        spec.mbTruths.push_back(readMbTruth(budget, t.at("motion_blur")));
+      }
+    }
     t.rejectUnknown();
   }
   if (const json* ao = top.value("ao")) spec.ao = expandSettings(*ao, top.at("ao"));
   if (const json* mb = top.value("motion_blur")) spec.motionBlur = expandSettings(*mb, top.at("motion_blur"));
+  spec.timingRepeats = top.integer("timing_repeats", spec.timingRepeats);
+  if (spec.timingRepeats < 1 || spec.timingRepeats > 100) {
+    throw makeError("{}: {} must be in [1, 100] (timed runs per row after a warm-up)",
+                    top.at("timing_repeats"), spec.timingRepeats);
+  }
+  spec.source = doc;
   if (spec.ao.empty() && spec.motionBlur.empty()) {
     throw makeError("{}: no shader settings: give \"ao\" and/or \"motion_blur\"", file.string());
   }
@@ -106,24 +150,18 @@ SweepSpec loadSweepSpec(const fs::path& file) {
 }
 
 SweepSpec defaultRunSpec() {
-  SweepSpec spec;
-  spec.name = "run";
-  for (const auto& s : builtinScenes()) spec.scenes.push_back(s.name);
-  spec.resolution = ivec2(320, 180);
-  spec.aoTruth.targetStderr = 0.01;
-  spec.aoTruth.maxSamples = 1024;
-  spec.mbTruth.targetStderr = 0.01;
-  spec.mbTruth.maxSamples = 1024;
-  spec.motionBlur = expandSettings(json::parse(R"([
-      {"tier": ["current-gen", "dx11"]},
-      {"tier": "dx11", "taps": [5, 15]}])"),
-                                   "fxtruth run: motion_blur");
-  // Both tiers at each scene's own radii, and the DX11 gather at fewer and more taps.
-  spec.ao = expandSettings(json::parse(R"([
-      {"tier": ["current-gen", "dx11"]},
-      {"tier": "dx11", "taps": [4, 16]}])"),
-                           "fxtruth run: ao");
-  return spec;
+  // Both tiers of each effect at each scene's own AO radii, and the DX11 tier at fewer and
+  // more taps; ground truth to a per-pixel stderr of 0.01.
+  return parseSweepSpec(R"({
+    "name": "run",
+    "scenes": "builtin",
+    "resolution": [320, 180],
+    "truth": {"ao": {"target_stderr": 0.01, "max_samples": 1024},
+              "motion_blur": {"target_stderr": 0.01, "max_samples": 1024}},
+    "ao": [{"tier": ["current-gen", "dx11"]}, {"tier": "dx11", "taps": [4, 16]}],
+    "motion_blur": [{"tier": ["current-gen", "dx11"]}, {"tier": "dx11", "taps": [5, 15]}]
+  })",
+                        "fxtruth run");
 }
 
 }  // namespace fxt

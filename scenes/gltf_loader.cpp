@@ -1053,10 +1053,17 @@ Scene loadGltfScene(const fs::path& file) {
     scene.camera.fovYDegrees = fov;
     scene.camera.nearPlane = 0.5 * (distance - radius);
     scene.camera.farPlane = 2.0 * (distance + radius);
+    scene.notes.push_back(fmt::format(
+        "no camera in the glTF: framed automatically (vertical fov {} deg, from the +y+z diagonal of "
+        "the bounding box, {:.4g} m from its center)",
+        fov, distance));
   }
 
   scene.effects.ambientOcclusion = true;
-  scene.effects.motionBlur = true;
+  // Motion blur only when something moves over the shutter: a still file would be "blurred" to
+  // itself and score a meaningless 0.
+  scene.effects.motionBlur = scene.hasMotion();
+  if (!scene.effects.motionBlur) scene.notes.push_back("nothing moves over the shutter: motion blur not planned");
   scene.effects.aoRadii = {0.1 * radius};
   scene.lighting.ambient = 0.3;
   scene.lighting.strength = 0.7;

@@ -105,6 +105,9 @@ struct Scene {
   Lighting lighting;
   vec3 background{0.0f};  // linear RGB of the sky (rays that hit nothing)
   EffectRequests effects;
+  // What a loader decided that the file did not say (a camera framed automatically, motion
+  // blur not asked for because nothing moves), for the logs and run.json.
+  std::vector<std::string> notes;
 
   std::vector<Node> nodes;
   std::vector<Mesh> meshes;

@@ -27,7 +27,7 @@ fxtruth_test(groundtruth_tests
   LIBS fxtruth::groundtruth TBB::tbb)
 
 fxtruth_test(app_tests
-  SOURCES app/cli_test.cpp app/run_test.cpp
+  SOURCES app/cli_test.cpp app/run_test.cpp app/doc_examples_test.cpp
   LIBS fxtruth::core)
 target_compile_definitions(app_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
 add_dependencies(app_tests fxtruth)
@@ -40,18 +40,24 @@ fxtruth_test(effects_tests
           effects/motion_blur_properties_test.cpp effects/shade_cli_test.cpp
           effects/ao_settings_test.cpp effects/ao_parity_test.cpp effects/ao_properties_test.cpp
           effects/ao_precision_test.cpp effects/ao_shade_cli_test.cpp
+          effects/knob_table_test.cpp
   LIBS fxtruth::effects fxtruth::groundtruth fxtruth::scenes TBB::tbb GTest::gmock)
 target_compile_definitions(effects_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
 add_dependencies(effects_tests fxtruth)
-
-fxtruth_test(pipeline_tests
-  SOURCES pipeline/result_table_test.cpp pipeline/sweep_test.cpp
-  LIBS fxtruth::pipeline nlohmann_json::nlohmann_json)
 
 # metrics: known answers first; the FLIP parity test runs NVIDIA's flip-evaluator from the
 # Python venv that tools/bootstrap.sh --tests makes (build/pyenv), and fails when it is missing.
 set(FXTRUTH_FLIP_PYTHON "${PROJECT_SOURCE_DIR}/build/pyenv/bin/python" CACHE FILEPATH
     "Python with flip-evaluator 1.7, for the FLIP parity test")
+fxtruth_test(pipeline_tests
+  SOURCES pipeline/result_table_test.cpp pipeline/sweep_test.cpp pipeline/sweep_plan_test.cpp
+          pipeline/sweep_outputs_test.cpp
+  LIBS fxtruth::pipeline nlohmann_json::nlohmann_json GTest::gmock)
+# The tidy-tables check loads a run's tables in pandas (the same venv: tools/bootstrap.sh --tests).
+target_compile_definitions(pipeline_tests PRIVATE
+  FXTRUTH_PYTHON="${FXTRUTH_FLIP_PYTHON}"
+  FXTRUTH_CHECK_TABLES="${CMAKE_CURRENT_SOURCE_DIR}/pipeline/check_tables.py")
+
 fxtruth_test(metrics_tests
   SOURCES metrics/mask_test.cpp metrics/error_stats_test.cpp metrics/ssim_test.cpp
           metrics/flip_test.cpp metrics/flip_parity_test.cpp metrics/noise_aware_test.cpp

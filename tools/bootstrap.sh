@@ -42,14 +42,15 @@ if ((${#missing[@]})); then
   apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-# Python side, tests only: NVIDIA's flip-evaluator 1.7 (and numpy, for its API) in a venv,
-# for the FLIP parity test of metrics/ (tests/metrics/run_flip_evaluator.py).
+# Python side, tests only, in a venv: NVIDIA's flip-evaluator 1.7 (and numpy, for its API) for
+# the FLIP parity test of metrics/ (tests/metrics/run_flip_evaluator.py), and pandas for the
+# check that a run's tables load as a researcher loads them (tests/pipeline/check_tables.py).
 pyenv=build/pyenv
-if ((with_tests)) && ! "$pyenv/bin/python" -c 'import importlib.metadata as m, numpy, flip_evaluator
-assert m.version("flip-evaluator") == "1.7"' 2>/dev/null; then
-  echo "bootstrap: installing flip-evaluator 1.7 into $pyenv"
+if ((with_tests)) && ! "$pyenv/bin/python" -c 'import importlib.metadata as m, numpy, flip_evaluator, pandas
+assert m.version("flip-evaluator") == "1.7" and m.version("pandas") == "3.1.1"' 2>/dev/null; then
+  echo "bootstrap: installing flip-evaluator 1.7 and pandas 3.1.1 into $pyenv"
   python3 -m venv "$pyenv"
-  "$pyenv/bin/pip" install -q --disable-pip-version-check flip-evaluator==1.7 numpy==2.4.6
+  "$pyenv/bin/pip" install -q --disable-pip-version-check flip-evaluator==1.7 numpy==2.4.6 pandas==3.1.1
 fi
 
 preset="${FXTRUTH_PRESET:-release}"

@@ -4,8 +4,12 @@
 
 
 #include "core/error.h"
+#include "effects/ao/ao_knob_table.h"
 
 namespace fxt {
+
+static_assert(FXT_AO_DEFAULT_DEPTH_MAPPING == FXT_AO_DEPTH_LINEAR,
+              "AoEffectSettings defaults to linear depth (no emulation)");
 
 namespace {
 
@@ -18,19 +22,6 @@ Enum parseName(std::string_view what, std::string_view name, const Enum (&values
     names.emplace_back(nameOf(v));
   }
   throw makeError("{} '{}': expected one of {}", what, name, fmt::join(names, ", "));
-}
-
-// NaN fails every comparison, so `!(lo <= v && v <= hi)` also rejects it.
-void requireIn(std::string_view field, double value, double lo, double hi, std::string_view unit) {
-  if (!(value >= lo && value <= hi)) {
-    throw makeError("ao: {}: {:g} must be in [{:g}, {:g}]{}", field, value, lo, hi, unit);
-  }
-}
-
-void requireIn(std::string_view field, int value, int lo, int hi, std::string_view unit) {
-  if (value < lo || value > hi) {
-    throw makeError("ao: {}: {} must be in [{}, {}]{}", field, value, lo, hi, unit);
-  }
 }
 
 }  // namespace
@@ -55,46 +46,19 @@ double aoDefaultBias(AoFalloff falloff) {
 double aoBias(const AoEffectSettings& s) { return s.bias ? *s.bias : aoDefaultBias(s.falloff); }
 
 void validate(const AoEffectSettings& s) {
-  requireIn("taps", s.taps, 1, 64, " depth reads per pixel");
+  aoKnobTable().checkRanges(s);
   if (s.mirroredTaps && s.taps % 2 != 0) {
-    throw makeError("ao: taps: {} must be even with mirrored taps (each spiral position reads "
+    throw makeError("ao: taps: {} must be even with mirrored_taps (each spiral position reads "
                     "itself and its mirror image)",
                     s.taps);
   }
-  requireIn("radius", s.radius, 1e-6, 1e6, " world units");
-  if (s.pixelClamp) requireIn("pixel clamp", *s.pixelClamp, 1.0, 131072.0, " px");
-  if (s.bias) {
-    if (!(*s.bias >= 0.0 && *s.bias < 1.0)) {
-      throw makeError("ao: bias: {:g} must be in [0, 1)", *s.bias);
-    }
-  }
-  requireIn("intensity", s.intensity, 0.0, 1000.0, "");
-  if (s.spiralTurns && !(*s.spiralTurns > 0.0 && *s.spiralTurns <= 1000.0)) {
-    throw makeError("ao: spiral turns: {:g} must be in (0, 1000]", *s.spiralTurns);
-  }
-  requireIn("mip levels", s.mipLevels, 1, 16, " (1: full resolution only)");
-  requireIn("mip offset log2", s.mipOffsetLog2, 0, 10, " (log2 px)");
-  requireIn("blur radius", s.blurRadius, 0, 16, " px (0: no blur)");
-  requireIn("blur depth sensitivity", s.blurDepthSensitivity, 0.0, 1e6, "");
   if (s.reversedZ && s.depthFormat == DepthFormat::Linear) {
-    throw makeError("ao: reversed z needs a device depth format (d24 or d32f); the depth format "
+    throw makeError("ao: reversed_z needs a device depth_format (d24 or d32f); the depth format "
                     "is linear");
   }
 }
 
-std::string describe(const AoEffectSettings& s) {
-  return fmt::format(
-      "{}: taps {}{}, radius {:g}, pixel clamp {}, falloff {}, bias {:g}, intensity {:g}, spiral "
-      "turns {}, rotation {}, mip levels {} (q {}), normals {}, blur radius {} px, blur depth "
-      "sensitivity {:g}, depth {}{}, normal encoding {}",
-      s.name, s.taps, s.mirroredTaps ? " (mirrored)" : "", s.radius,
-      s.pixelClamp ? fmt::format("{:g} px", *s.pixelClamp) : "none", falloffName(s.falloff),
-      aoBias(s), s.intensity, s.spiralTurns ? fmt::format("{:g}", *s.spiralTurns) : "auto",
-      s.randomRotation ? "on" : "off", s.mipLevels, s.mipOffsetLog2,
-      normalSourceName(s.normalSource), s.blurRadius, s.blurDepthSensitivity,
-      depthFormatName(s.depthFormat), s.reversedZ ? " reversed-z" : "",
-      normalEncodingName(s.normalEncoding));
-}
+std::string describe(const AoEffectSettings& s) { return s.name + ": " + aoKnobTable().describe(s); }
 
 const char* falloffName(AoFalloff falloff) {
   switch (falloff) {

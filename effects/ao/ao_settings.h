@@ -1,12 +1,16 @@
 // Every knob of the screen-space AO shader port as one plain struct, and the seed's two tiers
 // (current gen, DX11) as named instances of it. Settings say what to do; AoEffectParams
-// (ao_params.h) is what they become for one camera and image size.
+// (ao_params.h) is what they become for one camera and image size. Each knob's one name, unit
+// and range are in its knob table (ao_knob_table.h); the defaults of the specialization-constant
+// knobs come from shaders/ao/ao_shared.h, which the shaders read too.
 #pragma once
 
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "shaders/ao/ao_shared.h"
 
 namespace fxt {
 
@@ -39,8 +43,8 @@ struct AoEffectSettings {
   std::string name = "custom";  // the tier this came from, or "custom"
 
   // --- The gather ---
-  int taps = 9;               // depth reads per pixel, [1, 64]; even when mirrored
-  bool mirroredTaps = false;  // each spiral position also reads its mirror image through the
+  int taps = FXT_AO_DEFAULT_TAPS;               // depth reads per pixel, [1, 64]; even when mirrored
+  bool mirroredTaps = FXT_AO_DEFAULT_MIRRORED;  // each spiral position also reads its mirror image through the
                               //   center: taps / 2 positions (current gen)
   double radius = 0.5;        // world units, [1e-6, 1e6]: the AO radius r
   std::optional<double> pixelClamp;  // px, [1, 131072]: the longest screen radius of the tap
@@ -50,23 +54,23 @@ struct AoEffectSettings {
   double intensity = 1.0;            // unitless, [0, 1000]: V = 1 - intensity * (normalized sum)
   std::optional<double> spiralTurns; // turns, (0, 1000]: how often the spiral winds around its
                                      //   center; unset: chosen for the tap count, aoSpiralTurns()
-  bool randomRotation = true;        // rotate the spiral per pixel (a 4 x 4 tile of angles)
+  bool randomRotation = FXT_AO_DEFAULT_ROTATE;        // rotate the spiral per pixel (a 4 x 4 tile of angles)
   int mipLevels = 1;         // depth pyramid levels including full resolution, [1, 16]; capped
                              //   at what the image size allows. 1: full resolution only
   int mipOffsetLog2 = 3;     // log2 px, [0, 10]: SAO's q, a tap ssR px out reads level
                              //   floor(log2 ssR) - q
-  AoFalloff falloff = AoFalloff::Seed;
+  AoFalloff falloff = static_cast<AoFalloff>(FXT_AO_DEFAULT_FALLOFF);
   NormalSource normalSource = NormalSource::GBuffer;
 
   // --- The bilateral blur ---
-  int blurRadius = 4;                 // px, [0, 16]: taps on each side per axis; 0: no blur
+  int blurRadius = FXT_AO_DEFAULT_BLUR_RADIUS;                 // px, [0, 16]: taps on each side per axis; 0: no blur
   double blurDepthSensitivity = 25.0; // unitless, [0, 1e6]: a tap's weight reaches 0 at a depth
                                       //   difference of 1 / this of the center's depth
 
   // --- Production-format emulation of the inputs (off by default) ---
   DepthFormat depthFormat = DepthFormat::Linear;
   bool reversedZ = false;  // device depth 1 at near, 0 at far; only with D24 or D32F
-  NormalEncoding normalEncoding = NormalEncoding::Float;
+  NormalEncoding normalEncoding = static_cast<NormalEncoding>(FXT_AO_DEFAULT_NORMAL_ENCODING);
 };
 
 // The seed's current-gen column: 4 taps at full resolution (mip levels 1), spiral, random

@@ -31,10 +31,10 @@ MotionBlurParams resolveMotionBlur(const MotionBlurSettings& s, int width, int h
     throw makeError("motion blur: image size {}x{} out of range (1..65536 per side)", width,
                     height);
   }
-  const double radius = resolvedPixels("max radius", s.maxRadius, width, height);
+  const double radius = resolvedPixels("max_radius", s.maxRadius, width, height);
   // The seed's N = max radius, in whole pixels; rounding up keeps every velocity within one tile.
   const double tile =
-      s.tileSize ? resolvedPixels("tile size", *s.tileSize, width, height) : std::ceil(radius);
+      s.tileSize ? resolvedPixels("tile_size", *s.tileSize, width, height) : std::ceil(radius);
   MotionBlurParams p;
   auto& c = p.constants;
   c.width = width;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "effects/motionblur/motion_blur_knob_table.h"
 
 namespace fxt {
 
@@ -21,16 +22,6 @@ Enum parseName(std::string_view what, std::string_view name, const Enum (&values
   throw makeError("{} '{}': expected one of {}", what, name, fmt::join(names, ", "));
 }
 
-std::string lengthText(const ScreenLength& l) {
-  return l.unit == ScreenUnit::Pixels ? fmt::format("{:g} px", l.value)
-                                      : fmt::format("{:g} of the image height", l.value);
-}
-
-void requireFinite(std::string_view field, double value) {
-  if (!std::isfinite(value))
-    throw makeError("motion blur: {}: {} is not a finite number", field, value);
-}
-
 }  // namespace
 
 const MotionBlurSettings& motionBlurTier(std::string_view name) {
@@ -45,41 +36,18 @@ std::vector<std::string> motionBlurTierNames() {
 }
 
 void validate(const MotionBlurSettings& s) {
-  if (s.taps < 3 || s.taps > 63 || s.taps % 2 == 0) {
+  motionBlurKnobTable().checkRanges(s);
+  if (s.taps % 2 == 0) {
     throw makeError(
-        "motion blur: taps: {} must be odd and in 3..63 (taps count the center, "
-        "with as many on each side)",
-        s.taps);
+        "motion_blur: taps: {} must be odd (taps count the center, with as many on each side)", s.taps);
   }
-  requireFinite("max radius", s.maxRadius.value);
-  if (s.maxRadius.value <= 0.0) {
-    throw makeError("motion blur: max radius: {} must be positive", lengthText(s.maxRadius));
-  }
-  if (s.tileSize) {
-    requireFinite("tile size", s.tileSize->value);
-    if (s.tileSize->value <= 0.0) {
-      throw makeError("motion blur: tile size: {} must be positive", lengthText(*s.tileSize));
-    }
-  }
-  requireFinite("soft depth extent", s.softDepthExtent);
-  if (s.softDepthExtent < 1e-9 || s.softDepthExtent > 1e9) {
-    throw makeError("motion blur: soft depth extent: {:g} must be in [1e-9, 1e9] depth units",
-                    s.softDepthExtent);
-  }
-  requireFinite("center weight", s.centerWeight);
-  if (s.centerWeight <= 0.0 || s.centerWeight > 1e6) {
-    throw makeError("motion blur: center weight: {:g} must be in (0, 1e6]", s.centerWeight);
+  if (s.tileSize && s.tileSize->unit != s.maxRadius.unit) {
+    throw makeError("motion_blur: tile_size and max_radius must share one radius_unit");
   }
 }
 
 std::string describe(const MotionBlurSettings& s) {
-  return fmt::format(
-      "{}: taps {}, max radius {}, tile {}, jitter {}, soft depth extent {:g}, center weight {:g}, "
-      "velocity {}, branch on velocity {}, alternate v_C/v_N {}",
-      s.name, s.taps, lengthText(s.maxRadius),
-      s.tileSize ? lengthText(*s.tileSize) : "= max radius", jitterName(s.jitter),
-      s.softDepthExtent, s.centerWeight, encodingName(s.velocityEncoding),
-      s.branchOnVelocity ? "on" : "off", s.alternateVelocities ? "on" : "off");
+  return s.name + ": " + motionBlurKnobTable().describe(s);
 }
 
 const char* jitterName(JitterPattern jitter) {

@@ -1,12 +1,16 @@
 // Every knob of the motion blur as one plain struct, and the seed's two tiers (current gen,
 // DX11) as named instances of it. Settings say what to do; MotionBlurParams (motion_blur_params.h)
-// is what they become at one image size.
+// is what they become at one image size. Each knob's one name, unit and range are in its knob
+// table (motion_blur_knob_table.h); the defaults of the specialization-constant knobs come from
+// shaders/motionblur/motion_blur_shared.h, which the shaders read too.
 #pragma once
 
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "shaders/motionblur/motion_blur_shared.h"
 
 namespace fxt {
 
@@ -38,19 +42,19 @@ struct ScreenLength {
 
 struct MotionBlurSettings {
   std::string name = "custom";   // the tier this came from, or "custom"
-  int taps = 7;                  // taps per pixel including the center, odd, [3, 63]
+  int taps = FXT_MB_DEFAULT_TAPS;                  // taps per pixel including the center, odd, [3, 63]
   ScreenLength maxRadius{10.0};  // longest blur (half-exposure displacement); [1, 512] px at the
                                  //   image's size. Velocities are clamped to it and encoded over it
   std::optional<ScreenLength> tileSize;  // TileMax tile side, [1, 512] px; unset: the seed's
                                          //   N = max radius (rounded up to whole pixels)
-  JitterPattern jitter = JitterPattern::Checkerboard;
+  JitterPattern jitter = static_cast<JitterPattern>(FXT_MB_DEFAULT_JITTER);
   double softDepthExtent = 0.1;  // depth units (the scene's meters), [1e-9, 1e9]: depth
                                  //   difference over which a tap ramps from front to behind
   double centerWeight = 1.0;     // unitless, (0, 1e6]: the center tap weighs
                                  //   centerWeight / max(|v_C|, 1/2 px); higher: thinner blur
-  VelocityEncoding velocityEncoding = VelocityEncoding::Float;
-  bool branchOnVelocity = true;     // skip the gather where the neighborhood moves <= 1/2 px
-  bool alternateVelocities = true;  // every other tap along v_C instead of v_N
+  VelocityEncoding velocityEncoding = static_cast<VelocityEncoding>(FXT_MB_DEFAULT_ENCODING);
+  bool branchOnVelocity = FXT_MB_DEFAULT_BRANCH;     // skip the gather where the neighborhood moves <= 1/2 px
+  bool alternateVelocities = FXT_MB_DEFAULT_ALTERNATE;  // every other tap along v_C instead of v_N
 };
 
 // The seed's table, exactly: 7 taps (6 + center), checkerboard jitter, max blur 10 px, branch on

@@ -13,13 +13,13 @@ layout(push_constant) uniform PushConstants {
   AoConstants c;
 } pc;
 
-layout(constant_id = FXT_AO_SPEC_TAPS) const int kTaps = 9;
-layout(constant_id = FXT_AO_SPEC_MIRRORED) const bool kMirrored = false;
-layout(constant_id = FXT_AO_SPEC_FALLOFF) const int kFalloff = FXT_AO_FALLOFF_SEED;
-layout(constant_id = FXT_AO_SPEC_DEPTH_MAPPING) const int kDepthMapping = FXT_AO_DEPTH_LINEAR;
-layout(constant_id = FXT_AO_SPEC_NORMAL_ENCODING) const int kNormalEncoding = FXT_AO_NORMALS_FLOAT;
-layout(constant_id = FXT_AO_SPEC_BLUR_RADIUS) const int kBlurRadius = 4;
-layout(constant_id = FXT_AO_SPEC_ROTATE) const bool kRotate = true;
+layout(constant_id = FXT_AO_SPEC_TAPS) const int kTaps = FXT_AO_DEFAULT_TAPS;
+layout(constant_id = FXT_AO_SPEC_MIRRORED) const bool kMirrored = FXT_AO_DEFAULT_MIRRORED;
+layout(constant_id = FXT_AO_SPEC_FALLOFF) const int kFalloff = FXT_AO_DEFAULT_FALLOFF;
+layout(constant_id = FXT_AO_SPEC_DEPTH_MAPPING) const int kDepthMapping = FXT_AO_DEFAULT_DEPTH_MAPPING;
+layout(constant_id = FXT_AO_SPEC_NORMAL_ENCODING) const int kNormalEncoding = FXT_AO_DEFAULT_NORMAL_ENCODING;
+layout(constant_id = FXT_AO_SPEC_BLUR_RADIUS) const int kBlurRadius = FXT_AO_DEFAULT_BLUR_RADIUS;
+layout(constant_id = FXT_AO_SPEC_ROTATE) const bool kRotate = FXT_AO_DEFAULT_ROTATE;
 
 // --- Depth: what the depth image holds -> camera-space z (positive, linear) --------------------
 

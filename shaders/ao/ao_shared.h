@@ -26,6 +26,16 @@
 #define FXT_AO_SPEC_BLUR_RADIUS 5     // int, px, [1, FXT_AO_MAX_BLUR_RADIUS]
 #define FXT_AO_SPEC_ROTATE 6          // bool, rotate the spiral per pixel
 
+// Defaults of those knobs, defined once: AoEffectSettings (effects/ao/ao_settings.h) initializes
+// its fields from them and the shaders' specialization constants default to them.
+#define FXT_AO_DEFAULT_TAPS 9
+#define FXT_AO_DEFAULT_MIRRORED false
+#define FXT_AO_DEFAULT_FALLOFF FXT_AO_FALLOFF_SEED
+#define FXT_AO_DEFAULT_DEPTH_MAPPING FXT_AO_DEPTH_LINEAR
+#define FXT_AO_DEFAULT_NORMAL_ENCODING FXT_AO_NORMALS_FLOAT
+#define FXT_AO_DEFAULT_BLUR_RADIUS 4
+#define FXT_AO_DEFAULT_ROTATE true
+
 // AoFalloff (effects/ao/ao_settings.h): the per-tap obscurance function.
 #define FXT_AO_FALLOFF_SEED 0     // the seed's max(1 - |v|/r, 0) * max(v.n/|v| - bias, 0)
 #define FXT_AO_FALLOFF_ALCHEMY 1  // McGuire et al. 2011: max(v.n - bias z_C, 0) / (v.v + eps)

@@ -13,11 +13,11 @@ layout(push_constant) uniform PushConstants {
   MotionBlurConstants c;
 } pc;
 
-layout(constant_id = FXT_MB_SPEC_TAPS) const int kTaps = 7;
-layout(constant_id = FXT_MB_SPEC_JITTER) const int kJitter = FXT_MB_JITTER_CHECKERBOARD;
-layout(constant_id = FXT_MB_SPEC_ENCODING) const int kEncoding = FXT_MB_ENCODING_FLOAT;
-layout(constant_id = FXT_MB_SPEC_BRANCH) const bool kBranchOnVelocity = true;
-layout(constant_id = FXT_MB_SPEC_ALTERNATE) const bool kAlternateVelocities = true;
+layout(constant_id = FXT_MB_SPEC_TAPS) const int kTaps = FXT_MB_DEFAULT_TAPS;
+layout(constant_id = FXT_MB_SPEC_JITTER) const int kJitter = FXT_MB_DEFAULT_JITTER;
+layout(constant_id = FXT_MB_SPEC_ENCODING) const int kEncoding = FXT_MB_DEFAULT_ENCODING;
+layout(constant_id = FXT_MB_SPEC_BRANCH) const bool kBranchOnVelocity = FXT_MB_DEFAULT_BRANCH;
+layout(constant_id = FXT_MB_SPEC_ALTERNATE) const bool kAlternateVelocities = FXT_MB_DEFAULT_ALTERNATE;
 
 // --- Input policy: what non-finite input becomes (docs/effects-motion-blur.md) ----------------
 

@@ -17,6 +17,15 @@
 #define FXT_MB_SPEC_BRANCH 3     // bool, skip the gather where the neighborhood is still
 #define FXT_MB_SPEC_ALTERNATE 4  // bool, alternate samples between v_C and v_N
 
+// Defaults of those knobs, defined once: MotionBlurSettings (effects/motionblur/
+// motion_blur_settings.h) initializes its fields from them and the shaders' specialization
+// constants default to them.
+#define FXT_MB_DEFAULT_TAPS 7
+#define FXT_MB_DEFAULT_JITTER FXT_MB_JITTER_CHECKERBOARD
+#define FXT_MB_DEFAULT_ENCODING FXT_MB_ENCODING_FLOAT
+#define FXT_MB_DEFAULT_BRANCH true
+#define FXT_MB_DEFAULT_ALTERNATE true
+
 // JitterPattern (effects/motionblur/motion_blur_settings.h).
 #define FXT_MB_JITTER_NONE 0
 #define FXT_MB_JITTER_CHECKERBOARD 1

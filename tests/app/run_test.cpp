@@ -34,13 +34,14 @@ std::vector<std::map<std::string, std::string>> readCsv(const std::filesystem::p
 
 TEST(RunVerb, PrintsTheTableWritesResultsAndReusesTheCache) {
   testing::TempDir dir;
-  const std::string args = "-q run --resolution 64 36 --no-images -o " + dir.path().string();
+  const std::string args = "run --resolution 64 36 --no-images -o " + dir.path().string();
   const auto [code, out] = testing::runFxtruth(dir, args);
   ASSERT_EQ(code, 0) << out;
   EXPECT_THAT(out, HasSubstr("| scene"));
   EXPECT_THAT(out, HasSubstr("RMSE"));
   EXPECT_THAT(out, HasSubstr("FLIP"));
-  for (const char* f : {"results.csv", "results.json", "pareto.csv", "summary.md"}) {
+  for (const char* f : {"results.csv", "results_long.csv", "results_ao.csv", "results_motion_blur.csv",
+                        "results.json", "run.json", "pareto.csv", "summary.md"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   }
   const auto rows = readCsv(dir / "results.csv");
@@ -77,6 +78,11 @@ TEST(RunVerb, PrintsTheTableWritesResultsAndReusesTheCache) {
   ASSERT_EQ(code2, 0) << out2;
   EXPECT_THAT(out2, HasSubstr("(0 computed"));
   EXPECT_THAT(out2, HasSubstr("ground truth 0 computed"));
+
+  // -q (before or after the verb) prints nothing but errors.
+  const auto [code3, out3] = testing::runFxtruth(dir, args + " -q");
+  ASSERT_EQ(code3, 0) << out3;
+  EXPECT_EQ(out3, "");
 }
 
 }  // namespace

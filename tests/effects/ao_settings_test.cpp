@@ -63,14 +63,14 @@ TEST(AoSettings, ValidationNamesTheFieldAndValue) {
   check([](AoEffectSettings& s) { s.mirroredTaps = true; }, "taps: 9 must be even");
   check([](AoEffectSettings& s) { s.radius = 0.0; }, "radius: 0");
   check([](AoEffectSettings& s) { s.radius = std::numeric_limits<double>::quiet_NaN(); }, "radius: nan");
-  check([](AoEffectSettings& s) { s.pixelClamp = 0.5; }, "pixel clamp: 0.5");
+  check([](AoEffectSettings& s) { s.pixelClamp = 0.5; }, "pixel_clamp: 0.5");
   check([](AoEffectSettings& s) { s.bias = 1.0; }, "bias: 1");
   check([](AoEffectSettings& s) { s.intensity = -1.0; }, "intensity: -1");
-  check([](AoEffectSettings& s) { s.spiralTurns = 0.0; }, "spiral turns: 0");
-  check([](AoEffectSettings& s) { s.mipLevels = 17; }, "mip levels: 17");
-  check([](AoEffectSettings& s) { s.blurRadius = 17; }, "blur radius: 17");
-  check([](AoEffectSettings& s) { s.blurDepthSensitivity = -2.0; }, "blur depth sensitivity: -2");
-  check([](AoEffectSettings& s) { s.reversedZ = true; }, "reversed z needs a device depth format");
+  check([](AoEffectSettings& s) { s.spiralTurns = 0.0; }, "spiral_turns: 0");
+  check([](AoEffectSettings& s) { s.mipLevels = 17; }, "mip_levels: 17");
+  check([](AoEffectSettings& s) { s.blurRadius = 17; }, "blur_radius: 17");
+  check([](AoEffectSettings& s) { s.blurDepthSensitivity = -2.0; }, "blur_depth_sensitivity: -2");
+  check([](AoEffectSettings& s) { s.reversedZ = true; }, "reversed_z needs a device depth_format");
   EXPECT_THAT(errorOf([] { (void)parseFalloff("hbao"); }), HasSubstr("seed, alchemy, sao"));
   EXPECT_THAT(errorOf([] { (void)parseDepthFormat("d16"); }), HasSubstr("linear, d24, d32f"));
 }

@@ -56,21 +56,21 @@ TEST(MotionBlurSettings, EveryKnobIsCheckedByName) {
   EXPECT_THAT(settingsError(s), HasSubstr("taps: 65"));
   s = kMotionBlurCurrentGen;
   s.maxRadius.value = -1.0;
-  EXPECT_THAT(settingsError(s), HasSubstr("max radius"));
+  EXPECT_THAT(settingsError(s), HasSubstr("max_radius: -1"));
   s.maxRadius.value = std::nan("");
-  EXPECT_THAT(settingsError(s), HasSubstr("max radius: nan is not a finite number"));
+  EXPECT_THAT(settingsError(s), HasSubstr("max_radius: nan must be in"));
   s = kMotionBlurCurrentGen;
   s.maxRadius.value = 600.0;
-  EXPECT_THAT(settingsError(s), HasSubstr("max radius: 600 px is 600 px at 640x360"));
+  EXPECT_THAT(settingsError(s), HasSubstr("max_radius: 600 px is 600 px at 640x360"));
   s = kMotionBlurCurrentGen;
   s.tileSize = ScreenLength{0.0};
-  EXPECT_THAT(settingsError(s), HasSubstr("tile size"));
+  EXPECT_THAT(settingsError(s), HasSubstr("tile_size: 0"));
   s = kMotionBlurCurrentGen;
   s.softDepthExtent = 0.0;
-  EXPECT_THAT(settingsError(s), HasSubstr("soft depth extent: 0"));
+  EXPECT_THAT(settingsError(s), HasSubstr("soft_depth_extent: 0"));
   s = kMotionBlurCurrentGen;
   s.centerWeight = -2.0;
-  EXPECT_THAT(settingsError(s), HasSubstr("center weight: -2"));
+  EXPECT_THAT(settingsError(s), HasSubstr("center_weight: -2"));
   EXPECT_THAT(settingsError(kMotionBlurCurrentGen, 0, 10), HasSubstr("image size 0x10"));
 }
 

@@ -20,7 +20,7 @@ using Result = testing::CommandResult;
 TEST(ShadeCli, WritesTheResultAndPrintsEveryPassTime) {
   testing::TempDir dir;
   const Result r = runFxtruth(
-      dir, "-q shade mb cornell-box --tier dx11 --resolution 96 54 -o " + dir.path().string());
+      dir, "shade mb cornell-box --tier dx11 --resolution 96 54 -o " + dir.path().string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   for (const char* pass : {"velocity", "tile-max", "neighbor-max", "reconstruction", "total"}) {
     EXPECT_THAT(r.output, HasSubstr(pass));
@@ -30,7 +30,7 @@ TEST(ShadeCli, WritesTheResultAndPrintsEveryPassTime) {
   EXPECT_EQ(image.width(), 96);
   EXPECT_TRUE(image.hasChannel("color.R"));
   EXPECT_THAT(image.metadata().at("device"), HasSubstr("llvmpipe"));
-  EXPECT_THAT(image.metadata().at("settings"), HasSubstr("taps 9"));
+  EXPECT_THAT(image.metadata().at("settings"), HasSubstr("taps=9"));
   EXPECT_EQ(image.metadata().at("scene"), "cornell-box");
 }
 
@@ -38,14 +38,14 @@ TEST(ShadeCli, KnobsOverrideTheTier) {
   testing::TempDir dir;
   const Result r =
       runFxtruth(dir,
-                 "-q shade mb cornell-box --resolution 64 36 --taps 5 --max-radius 0.25 "
+                 "shade mb cornell-box --resolution 64 36 --taps 5 --max-radius 0.25 "
                  "--radius-unit height --velocity-encoding unorm8 -o " +
                      dir.path().string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const Image image = readExr(dir / "cornell-box.mb.current-gen-custom.exr");
   EXPECT_THAT(image.metadata().at("settings"),
-              HasSubstr("taps 5, max radius 0.25 of the image height"));
-  EXPECT_THAT(image.metadata().at("settings"), HasSubstr("velocity unorm8"));
+              HasSubstr("taps=5 max_radius=0.25 tile_size=auto radius_unit=height"));
+  EXPECT_THAT(image.metadata().at("settings"), HasSubstr("velocity_encoding=unorm8"));
 }
 
 // A copy of shaders/ with a syntax error on a known line: the run names that file and line.
@@ -70,7 +70,7 @@ TEST(ShadeCli, ABrokenShaderFailsWithFileAndLine) {
   out.close();
 
   const Result r =
-      runFxtruth(dir, "-q --shaders " + copy.string() +
+      runFxtruth(dir, "--shaders " + copy.string() +
                           " shade mb cornell-box --resolution 32 18 -o " + dir.path().string());
   EXPECT_EQ(r.exitCode, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr(std::filesystem::canonical(broken).string() + ":" +
@@ -102,7 +102,7 @@ TEST(ShadeCli, NoVulkanDriverNamesThePackage) {
   const std::string noDriver =
       "VK_DRIVER_FILES=/nonexistent.json VK_ICD_FILENAMES=/nonexistent.json";
   const Result r = runFxtruth(
-      dir, "-q shade mb cornell-box --resolution 32 18 -o " + dir.path().string(), noDriver);
+      dir, "shade mb cornell-box --resolution 32 18 -o " + dir.path().string(), noDriver);
   EXPECT_EQ(r.exitCode, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("mesa-vulkan-drivers")) << r.output;
 }

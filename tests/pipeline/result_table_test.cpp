@@ -26,13 +26,28 @@ TEST(ResultTable, CsvHasTheUnionOfColumnsQuotedAndNoNan) {
   t.add(ResultRow().set("scene", std::string("c")).set("flip", NAN).set("taps", std::int64_t{9}));
   t.writeCsv(dir / "r.csv");
   EXPECT_EQ(slurp(dir / "r.csv"), "scene,rmse,flip,taps\n\"a,b\",0.5,,\nc,,,9\n");
-  t.writeJson(dir / "r.json");
-  const auto j = nlohmann::json::parse(slurp(dir / "r.json"));
+  t.writeJson(dir / "r.json", nlohmann::json{{"spec_name", "t"}});
+  const auto doc = nlohmann::json::parse(slurp(dir / "r.json"));
+  EXPECT_EQ(doc["run"]["spec_name"], "t");
+  const auto& j = doc["rows"];
   ASSERT_EQ(j.size(), 2u);
   EXPECT_EQ(j[0]["scene"], "a,b");
   EXPECT_TRUE(j[1]["flip"].is_null());
   EXPECT_EQ(j[1]["taps"], 9);
   EXPECT_FALSE(j[0].contains("taps"));
+}
+
+TEST(ResultTable, NumbersAreWrittenExactlyAndInfinitiesAsInf) {
+  // Six significant digits would merge 0.1234561 and 0.1234562; the shortest round-trip form
+  // reads back as the same double.
+  const double a = 0.1234561, b = 0.1234562;
+  EXPECT_NE(formatCell(a), formatCell(b));
+  EXPECT_EQ(std::stod(formatCell(a)), a);
+  EXPECT_EQ(std::stod(formatCell(1.0 / 3.0)), 1.0 / 3.0);
+  EXPECT_EQ(formatCell(INFINITY), "inf");
+  EXPECT_EQ(formatCell(-INFINITY), "-inf");
+  EXPECT_EQ(formatCell(NAN), "");
+  EXPECT_EQ(formatCell(true), "true");
 }
 
 TEST(Pareto, KeepsOnlyRowsNoOtherRowBeatsOnBoth) {

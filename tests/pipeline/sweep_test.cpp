@@ -76,7 +76,7 @@ TEST(Sweep, RunsOnlyTheEffectsEachSceneAsksForAndReusesTheStore) {
   EXPECT_EQ(first.truthComputed, 5);
   Scene floorWall = loadScene("floor-wall");
   floorWall.resolution = {48, 27};
-  EXPECT_FALSE(GroundTruthCache(options.cache).contains(mbTruthKey(floorWall, spec.mbTruth)));
+  EXPECT_FALSE(GroundTruthCache(options.cache).contains(mbTruthKey(floorWall, spec.mbTruths.front())));
   EXPECT_TRUE(std::filesystem::exists(options.output / "results.csv"));
   EXPECT_TRUE(std::filesystem::exists(options.output / "summary.md"));
 
@@ -108,6 +108,63 @@ TEST(Sweep, RunsOnlyTheEffectsEachSceneAsksForAndReusesTheStore) {
   EXPECT_EQ(third.rowsComputed, 2);
   EXPECT_EQ(third.truthComputed, 0);
   EXPECT_EQ(countFiles(rows, ".json"), 6u);
+}
+
+TEST(Sweep, TablesAreTidyAndSelfDescribing) {
+  Progress::setQuiet(true);
+  testing::TempDir dir;
+  SweepSpec spec = parseSweepSpec(R"({
+    "scenes": ["floor-wall", "cornell-box"],
+    "resolution": [40, 24],
+    "truth": {"ao": {"max_samples": 128, "target_stderr": [0.04, 0.02]},
+              "motion_blur": {"max_samples": 128, "target_stderr": 0.02}},
+    "ao": [{"tier": ["current-gen", "dx11"], "radius": 0.5},
+           {"tier": "dx11", "radius": 0.5, "pixel_clamp": 12, "spiral_turns": 3}],
+    "motion_blur": [{"tier": ["current-gen", "dx11"]}, {"tier": "dx11", "tile_size": 9}],
+    "timing_repeats": 2
+  })", "tidy.sweep.json");
+  RunOptions options;
+  options.output = dir / "out";
+  options.cache = dir / "cache";
+  options.images = false;
+  options.commandLine = {"fxtruth", "sweep", "tidy.sweep.json"};
+  const SweepOutcome outcome = runSweep(spec, options);
+  // 3 AO settings x 2 budgets x 2 scenes, 3 motion-blur settings on the box.
+  EXPECT_EQ(outcome.rows.rows().size(), 15u);
+  std::set<std::string> budgets;
+  for (const auto& r : outcome.rows.rows()) {
+    if (r.text("effect") == "ao") budgets.insert(r.text("gt.target_stderr"));
+    EXPECT_EQ(r.text("timing_repeats"), "2");
+    EXPECT_LE(*r.number("ms.min"), *r.number("ms"));
+    EXPECT_LE(*r.number("ms"), *r.number("ms.max"));
+    EXPECT_GT(*r.number("gt.rays"), 0.0) << r.text("setting");
+  }
+  EXPECT_EQ(budgets, (std::set<std::string>{"0.04", "0.02"}));
+  const std::string cmd = std::string(FXTRUTH_PYTHON) + " " + FXTRUTH_CHECK_TABLES + " " +
+                          (dir / "out").string() + " 2>&1";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string said;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, pipe)) said += buf;
+  EXPECT_EQ(::pclose(pipe), 0) << said << "(run `bash tools/bootstrap.sh --tests` for the venv with pandas)";
+  EXPECT_NE(said.find("check_tables: ok"), std::string::npos) << said;
+}
+
+TEST(Sweep, APlanWithNoRowsIsAnError) {
+  Progress::setQuiet(true);
+  testing::TempDir dir;
+  RunOptions options;
+  options.output = dir / "out";
+  options.cache = dir / "cache";
+  // floor-wall asks only for AO; the spec has only motion-blur settings.
+  const SweepSpec spec = parseSweepSpec(R"({"scenes": ["floor-wall"], "motion_blur": [{}]})", "e.sweep.json");
+  try {
+    (void)runSweep(spec, options);
+    FAIL() << "an empty plan ran";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no rows"), std::string::npos) << e.what();
+  }
 }
 
 TEST(SweepSpec, BadSpecsNameTheField) {

@@ -17,9 +17,11 @@ struct CommandResult {
   std::string output;
 };
 
+// `cwd`: the folder it runs in (empty: the test's own).
 inline CommandResult runFxtruth(const TempDir& dir, const std::string& args,
-                                const std::string& env = "") {
-  const std::string cmd = "XDG_CACHE_HOME=" + (dir / "xdg-cache").string() + " " + env + " " +
+                                const std::string& env = "", const std::filesystem::path& cwd = {}) {
+  const std::string cd = cwd.empty() ? std::string() : "cd '" + cwd.string() + "' && ";
+  const std::string cmd = cd + "XDG_CACHE_HOME=" + (dir / "xdg-cache").string() + " " + env + " " +
                           FXTRUTH_BINARY + " " + args + " 2>&1";
   CommandResult r;
   FILE* pipe = ::popen(cmd.c_str(), "r");

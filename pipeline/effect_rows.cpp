@@ -1,0 +1,159 @@
+#include "pipeline/effect_rows.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/image_io.h"
+#include "core/timer.h"
+#include "effects/ao/ao_effect.h"
+#include "effects/ao/ao_knob_table.h"
+#include "effects/motionblur/motion_blur_effect.h"
+#include "effects/motionblur/motion_blur_knob_table.h"
+#include "effects/motionblur/motion_blur_params.h"
+#include "groundtruth/ao_integrator.h"
+#include "groundtruth/gbuffer.h"
+#include "metrics/ao_decomposition.h"
+#include "pipeline/row_columns.h"
+
+namespace fxt {
+
+namespace fs = std::filesystem;
+
+// "moving" is where the sharp frame moves by more than half a pixel, grown by the largest blur
+// radius: the blur smears over the still background there, and that halo is where a
+// reconstruction filter errs most.
+std::vector<metrics::Mask> imageMasks(const Image& gbuffer) {
+  const int w = gbuffer.width(), h = gbuffer.height();
+  std::vector<metrics::Mask> masks;
+  masks.emplace_back("all", w, h, true);
+  masks.push_back(metrics::edgeMask(gbuffer, gbuffer::kDepth));
+  metrics::Mask moving = metrics::movingMask(gbuffer, {gbuffer::kVelocity[0], gbuffer::kVelocity[1]});
+  double reach = 0.0;
+  auto vx = gbuffer.channel(gbuffer::kVelocity[0]);
+  auto vy = gbuffer.channel(gbuffer::kVelocity[1]);
+  for (std::size_t i = 0; i < vx.size(); ++i) {
+    const double speed = std::hypot(double(vx[i]), double(vy[i]));
+    if (std::isfinite(speed)) reach = std::max(reach, speed);
+  }
+  moving = metrics::dilate(moving, static_cast<int>(std::min(64.0, std::ceil(reach))));
+  moving.rename("moving");
+  masks.push_back(moving);
+  masks.push_back(metrics::subtract(masks.front(), moving, "static"));
+  return masks;
+}
+
+namespace {
+
+void writeImages(const SweepSession& session, const SweepPlan& plan, const RowJob& row, const Image& candidate,
+                 const metrics::ComparisonResult& result) {
+  if (!session.options.images) return;
+  const fs::path stem = session.options.output / "images" / rowImageStem(plan, row);
+  writeExr(candidate, stem.string() + ".exr");
+  if (result.errorMaps) writeExr(*result.errorMaps, stem.string() + ".error.exr");
+}
+
+}  // namespace
+
+ResultRow computeAoRow(SweepSession& session, const SweepPlan& plan, const RowJob& job,
+                       const AoRowTruth& truth, const AoEffectInputs& inputs, RowTimes& times) {
+  const AoEffectSettings& settings = *job.ao;
+  Stopwatch shaderWatch;
+  const AoEffect effect(*session.vulkan, *session.compiler, settings);
+  const auto timed = timedRuns(plan.timingRepeats, [&] { return effect.run(inputs); });
+  const Image candidate = aoEffectImage(effect, timed.run);
+  times.shaderSeconds += shaderWatch.seconds();
+
+  Stopwatch metricWatch;
+  metrics::ComparisonConfig config;
+  config.referenceChannels = {aochannel::kVisibility};
+  config.candidateChannels = {aochannels::kVisibility};
+  config.referenceStderrChannels = {aochannel::kStderr};
+  config.masks = imageMasks(truth.gbuffer);  // intersected with the truth's valid pixels: sky is out
+  config.errorMaps = session.options.images;
+  config.noiseAware.stderrDegreesOfFreedom = truth.job.settings.replicates - 1;
+  const metrics::ComparisonResult result = metrics::compare(truth.truth, candidate, config);
+  std::optional<metrics::AoDecomposition> parts;
+  if (truth.heightField) {
+    const metrics::Mask both = metrics::intersect(metrics::validMask(truth.truth, {aochannel::kVisibility}),
+                                                  metrics::validMask(*truth.heightField, {aochannel::kVisibility}),
+                                                  "valid");
+    if (both.count() > 0) {
+      parts = metrics::decomposeAoError(metrics::channelSet(truth.truth, {aochannel::kVisibility}),
+                                        metrics::channelSet(*truth.heightField, {aochannel::kVisibility}),
+                                        metrics::channelSet(candidate, {aochannels::kVisibility}), both);
+    }
+  }
+  times.metricSeconds += metricWatch.seconds();
+
+  ResultRow row;
+  const Scene& scene = plan.scenes[job.scene].scene;
+  row.set("width", std::int64_t{scene.resolution.x}).set("height", std::int64_t{scene.resolution.y});
+  addKnobColumns(row, aoKnobTable(), settings);
+  addComparisonColumns(row, result);
+  if (parts) {
+    row.set("screen_limit.rmse", parts->screenLimit.rmse).set("screen_limit.bias", parts->screenLimit.bias);
+    row.set("shader_vs_heightfield.rmse", parts->shaderError.rmse)
+        .set("shader_vs_heightfield.bias", parts->shaderError.bias);
+    row.set("decomposition.cross", parts->crossTerm);
+  }
+  addTimingColumns(row, timed.run.passTimes, timed.total, timed.repeats);
+  row.set("taps_x_pixels", static_cast<double>(settings.taps) * inputs.width() * inputs.height());
+  row.set("input_replaced", timed.run.health.clean() ? std::string("none") : timed.run.health.describe());
+  row.set("gt.kind", std::string("ray-traced"));
+  row.set("gt.key", truth.job.keys[job.radiusIndex]);
+  row.set("gt.heightfield_key", truth.heightField ? truth.job.heightFieldKeys[job.radiusIndex] : std::string("none"));
+  row.set("gt.budget", static_cast<std::int64_t>(truth.job.budget));
+  addAoTruthSettingColumns(row, truth.job.settings);
+  addTruthImageColumns(row, truth.truth, aochannel::kStderr, aochannel::kSamples);
+  session.versions.addTo(row);
+  writeImages(session, plan, job, candidate, result);
+  return row;
+}
+
+ResultRow computeMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& job,
+                               const MbTruth& truth, const MbTruthJob& truthJob,
+                               const MotionBlurInputs& inputs, RowTimes& times) {
+  const MotionBlurSettings& settings = *job.motionBlur;
+  Stopwatch shaderWatch;
+  const MotionBlurEffect effect(*session.vulkan, *session.compiler, settings);
+  const auto timed = timedRuns(plan.timingRepeats, [&] { return effect.run(inputs); });
+  const Image candidate = motionBlurImage(effect, timed.run);
+  times.shaderSeconds += shaderWatch.seconds();
+
+  Stopwatch metricWatch;
+  metrics::ComparisonConfig config;
+  config.referenceChannels = {mbchannel::kColor[0], mbchannel::kColor[1], mbchannel::kColor[2]};
+  config.candidateChannels = {mbchannels::kColor[0], mbchannels::kColor[1], mbchannels::kColor[2]};
+  config.referenceStderrChannels = {mbchannel::kStderrChannel[0], mbchannel::kStderrChannel[1],
+                                    mbchannel::kStderrChannel[2]};
+  config.masks = imageMasks(truth.sharp);
+  config.errorMaps = session.options.images;
+  // The truth's per-pixel errors come from its replicates; the sharp frame has none.
+  if (!truth.sharpFrame) config.noiseAware.stderrDegreesOfFreedom = truthJob.settings.replicates - 1;
+  const metrics::ComparisonResult result = metrics::compare(truth.blurred, candidate, config);
+  times.metricSeconds += metricWatch.seconds();
+
+  const Scene& scene = plan.scenes[job.scene].scene;
+  const MotionBlurParams params = resolveMotionBlur(settings, inputs.width(), inputs.height());
+  ResultRow row;
+  row.set("width", std::int64_t{scene.resolution.x}).set("height", std::int64_t{scene.resolution.y});
+  addKnobColumns(row, motionBlurKnobTable(), settings);
+  row.set("max_radius_px", settings.maxRadius.pixels(inputs.height()));
+  row.set("tile_size_px", std::int64_t{params.constants.tileSize});
+  addComparisonColumns(row, result);
+  addTimingColumns(row, timed.run.passTimes, timed.total, timed.repeats);
+  row.set("taps_x_pixels", static_cast<double>(settings.taps) * inputs.width() * inputs.height());
+  row.set("input_replaced", timed.run.health.clean() ? std::string("none") : timed.run.health.describe());
+  row.set("gt.kind", std::string(truth.sharpFrame ? "sharp-frame" : "ray-traced"));
+  row.set("gt.key", truthJob.key);
+  row.set("gt.budget", static_cast<std::int64_t>(truthJob.budget));
+  addMbTruthSettingColumns(row, truthJob.settings, scene.shutter.exposure);
+  addTruthImageColumns(row, truth.blurred, mbchannel::kStderr, mbchannel::kSamples);
+  session.versions.addTo(row);
+  writeImages(session, plan, job, candidate, result);
+  return row;
+}
+
+}  // namespace fxt

@@ -1,0 +1,41 @@
+// One row job run now: the shader at its setting (a warm-up, then the plan's timing repeats),
+// compared with its truth over the masks; the row's setting, metric, timing and truth columns.
+// The runner adds the identity columns (sweep_runner.cpp), stored rows or fresh ones alike.
+#pragma once
+
+#include <optional>
+
+#include "core/image.h"
+#include "effects/ao/ao_inputs.h"
+#include "effects/motionblur/motion_blur_inputs.h"
+#include "groundtruth/mb_truth.h"
+#include "metrics/mask.h"
+#include "pipeline/result_table.h"
+#include "pipeline/sweep_plan.h"
+#include "pipeline/sweep_session.h"
+
+namespace fxt {
+
+struct RowTimes {
+  double shaderSeconds = 0.0;  // host wall time of the shader runs
+  double metricSeconds = 0.0;
+};
+
+struct AoRowTruth {
+  const Image& gbuffer;
+  const Image& truth;              // the radius's ray-traced truth
+  const Image* heightField;        // the radius's height-field reference, or null
+  const AoTruthJob& job;
+};
+
+ResultRow computeAoRow(SweepSession& session, const SweepPlan& plan, const RowJob& row,
+                       const AoRowTruth& truth, const AoEffectInputs& inputs, RowTimes& times);
+
+ResultRow computeMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& row,
+                               const MbTruth& truth, const MbTruthJob& job,
+                               const MotionBlurInputs& inputs, RowTimes& times);
+
+// all, edges, moving, static (sky is left out by each comparison's valid mask).
+std::vector<metrics::Mask> imageMasks(const Image& gbuffer);
+
+}  // namespace fxt

@@ -1,0 +1,40 @@
+// What every sweep step shares once per process: the Vulkan device, the shader compiler, the
+// ground-truth cache, the row store, the versions every key and row names, and Embree.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "effects/vulkan/glsl_compiler.h"
+#include "effects/vulkan/vulkan_context.h"
+#include "groundtruth/embree_device.h"
+#include "groundtruth/gt_cache.h"
+#include "pipeline/row_store.h"
+#include "pipeline/versions.h"
+
+namespace fxt {
+
+struct RunOptions {
+  std::filesystem::path output = "out";       // tables, images, summary.md, run.json
+  std::filesystem::path cache = "out/cache";  // ground truth and finished rows
+  std::string device;                         // Vulkan device ("" = lavapipe)
+  std::filesystem::path shaders;              // shader folder ("" = the built-in one)
+  bool images = true;                         // shader outputs and error maps as EXR
+  std::vector<std::string> commandLine;       // recorded in run.json
+};
+
+struct SweepSession {
+  explicit SweepSession(const RunOptions& options);
+
+  const RunOptions& options;
+  GroundTruthCache cache;
+  RowStore rows;
+  std::unique_ptr<vk::VulkanContext> vulkan;
+  std::unique_ptr<vk::GlslCompiler> compiler;
+  Versions versions;
+  EmbreeDevice embree;
+};
+
+}  // namespace fxt

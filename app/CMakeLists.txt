@@ -8,6 +8,7 @@ add_executable(fxtruth
   verb_truth.cpp
   verb_truth_mb.cpp
   verb_sweep.cpp
+  verb_gate.cpp
 )
 target_link_libraries(fxtruth PRIVATE fxtruth::pipeline fxtruth::effects fxtruth::groundtruth fxtruth::scenes fxtruth::core
                       CLI11::CLI11 TBB::tbb fxtruth_warnings)

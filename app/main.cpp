@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   fxt::app::addShadeVerb(app, run, global);
   fxt::app::addTruthVerb(app, run);
   fxt::app::addSweepVerbs(app, run, global);
+  fxt::app::addGateVerbs(app, run, global);
 
   try {
     app.parse(argc, argv);

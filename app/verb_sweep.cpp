@@ -21,6 +21,7 @@ struct SweepArgs {
   std::vector<int> resolution;
   bool dryRun = false;
   bool noImages = false;
+  std::vector<std::string> filter;
 };
 
 int runSweepVerb(const SweepArgs& a, const GlobalOptions& global) {
@@ -33,6 +34,7 @@ int runSweepVerb(const SweepArgs& a, const GlobalOptions& global) {
   options.shaders = global.shaders;
   options.images = !a.noImages;
   options.commandLine = global.commandLine;
+  options.filter = parsePlanFilter(a.filter);
   if (a.dryRun) {
     fmt::print("plan of '{}' (cache {}):\n", spec.name, options.cache.string());
     const auto steps = planSweep(spec, options);
@@ -62,6 +64,9 @@ void addOptions(CLI::App* cmd, SweepArgs& a) {
   cmd->add_option("--resolution", a.resolution, "Override every scene's WIDTH HEIGHT")->expected(2);
   cmd->add_flag("--dry-run", a.dryRun, "Print the plan and what the cache holds; run nothing");
   cmd->add_flag("--no-images", a.noImages, "Skip the shader-output and error-map EXRs");
+  cmd->add_option("--filter", a.filter,
+                  "Only rows matching KEY=GLOB (KEY: scene, effect, setting; repeatable: one key's "
+                  "globs OR, different keys AND)");
 }
 
 }  // namespace

@@ -29,6 +29,8 @@ void addShadeVerb(CLI::App& app, VerbRun& run, const GlobalOptions& global);
 void addShadeAoCommand(CLI::App& shade, VerbRun& run, const GlobalOptions& global);
 void addTruthVerb(CLI::App& app, VerbRun& run);
 void addSweepVerbs(CLI::App& app, VerbRun& run, const GlobalOptions& global);
+// `gate` and `baseline create|update|approve` (app/verb_gate.cpp).
+void addGateVerbs(CLI::App& app, VerbRun& run, const GlobalOptions& global);
 // `truth mb`, registered by addTruthVerb on its `truth` subcommand.
 void addTruthMbCommand(CLI::App& truth, VerbRun& run);
 

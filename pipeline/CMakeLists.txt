@@ -9,6 +9,8 @@ add_library(fxtruth_pipeline
   sweep_spec.cpp
   row_store.cpp
   versions.cpp
+  plan_filter.cpp
+  tolerances.cpp
   row_keys.cpp
   row_columns.cpp
   sweep_session.cpp
@@ -16,6 +18,9 @@ add_library(fxtruth_pipeline
   effect_rows.cpp
   sweep_outputs.cpp
   sweep_runner.cpp
+  baseline.cpp
+  gate.cpp
+  gate_reports.cpp
 )
 add_library(fxtruth::pipeline ALIAS fxtruth_pipeline)
 target_link_libraries(fxtruth_pipeline

@@ -44,6 +44,31 @@ std::vector<metrics::Mask> imageMasks(const Image& gbuffer) {
   return masks;
 }
 
+metrics::ComparisonConfig aoComparisonConfig(const Image& gbuffer, int replicates, bool errorMaps) {
+  metrics::ComparisonConfig config;
+  config.referenceChannels = {aochannel::kVisibility};
+  config.candidateChannels = {aochannels::kVisibility};
+  config.referenceStderrChannels = {aochannel::kStderr};
+  config.masks = imageMasks(gbuffer);  // intersected with the truth's valid pixels: sky is out
+  config.errorMaps = errorMaps;
+  config.noiseAware.stderrDegreesOfFreedom = replicates - 1;
+  return config;
+}
+
+metrics::ComparisonConfig motionBlurComparisonConfig(const Image& sharp, bool sharpFrame, int replicates,
+                                                     bool errorMaps) {
+  metrics::ComparisonConfig config;
+  config.referenceChannels = {mbchannel::kColor[0], mbchannel::kColor[1], mbchannel::kColor[2]};
+  config.candidateChannels = {mbchannels::kColor[0], mbchannels::kColor[1], mbchannels::kColor[2]};
+  config.referenceStderrChannels = {mbchannel::kStderrChannel[0], mbchannel::kStderrChannel[1],
+                                    mbchannel::kStderrChannel[2]};
+  config.masks = imageMasks(sharp);
+  config.errorMaps = errorMaps;
+  // The truth's per-pixel errors come from its replicates; the sharp frame has none.
+  if (!sharpFrame) config.noiseAware.stderrDegreesOfFreedom = replicates - 1;
+  return config;
+}
+
 namespace {
 
 void writeImages(const SweepSession& session, const SweepPlan& plan, const RowJob& row, const Image& candidate,
@@ -56,7 +81,7 @@ void writeImages(const SweepSession& session, const SweepPlan& plan, const RowJo
 
 }  // namespace
 
-ResultRow computeAoRow(SweepSession& session, const SweepPlan& plan, const RowJob& job,
+ComputedRow computeAoRow(SweepSession& session, const SweepPlan& plan, const RowJob& job,
                        const AoRowTruth& truth, const AoEffectInputs& inputs, RowTimes& times) {
   const AoEffectSettings& settings = *job.ao;
   Stopwatch shaderWatch;
@@ -66,13 +91,8 @@ ResultRow computeAoRow(SweepSession& session, const SweepPlan& plan, const RowJo
   times.shaderSeconds += shaderWatch.seconds();
 
   Stopwatch metricWatch;
-  metrics::ComparisonConfig config;
-  config.referenceChannels = {aochannel::kVisibility};
-  config.candidateChannels = {aochannels::kVisibility};
-  config.referenceStderrChannels = {aochannel::kStderr};
-  config.masks = imageMasks(truth.gbuffer);  // intersected with the truth's valid pixels: sky is out
-  config.errorMaps = session.options.images;
-  config.noiseAware.stderrDegreesOfFreedom = truth.job.settings.replicates - 1;
+  const metrics::ComparisonConfig config =
+      aoComparisonConfig(truth.gbuffer, truth.job.settings.replicates, session.options.images);
   const metrics::ComparisonResult result = metrics::compare(truth.truth, candidate, config);
   std::optional<metrics::AoDecomposition> parts;
   if (truth.heightField) {
@@ -109,10 +129,11 @@ ResultRow computeAoRow(SweepSession& session, const SweepPlan& plan, const RowJo
   addTruthImageColumns(row, truth.truth, aochannel::kStderr, aochannel::kSamples);
   session.versions.addTo(row);
   writeImages(session, plan, job, candidate, result);
-  return row;
+  session.outputs.store(job.key, candidate);
+  return {std::move(row), candidate};
 }
 
-ResultRow computeMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& job,
+ComputedRow computeMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& job,
                                const MbTruth& truth, const MbTruthJob& truthJob,
                                const MotionBlurInputs& inputs, RowTimes& times) {
   const MotionBlurSettings& settings = *job.motionBlur;
@@ -123,15 +144,8 @@ ResultRow computeMotionBlurRow(SweepSession& session, const SweepPlan& plan, con
   times.shaderSeconds += shaderWatch.seconds();
 
   Stopwatch metricWatch;
-  metrics::ComparisonConfig config;
-  config.referenceChannels = {mbchannel::kColor[0], mbchannel::kColor[1], mbchannel::kColor[2]};
-  config.candidateChannels = {mbchannels::kColor[0], mbchannels::kColor[1], mbchannels::kColor[2]};
-  config.referenceStderrChannels = {mbchannel::kStderrChannel[0], mbchannel::kStderrChannel[1],
-                                    mbchannel::kStderrChannel[2]};
-  config.masks = imageMasks(truth.sharp);
-  config.errorMaps = session.options.images;
-  // The truth's per-pixel errors come from its replicates; the sharp frame has none.
-  if (!truth.sharpFrame) config.noiseAware.stderrDegreesOfFreedom = truthJob.settings.replicates - 1;
+  const metrics::ComparisonConfig config = motionBlurComparisonConfig(
+      truth.sharp, truth.sharpFrame, truthJob.settings.replicates, session.options.images);
   const metrics::ComparisonResult result = metrics::compare(truth.blurred, candidate, config);
   times.metricSeconds += metricWatch.seconds();
 
@@ -153,7 +167,8 @@ ResultRow computeMotionBlurRow(SweepSession& session, const SweepPlan& plan, con
   addTruthImageColumns(row, truth.blurred, mbchannel::kStderr, mbchannel::kSamples);
   session.versions.addTo(row);
   writeImages(session, plan, job, candidate, result);
-  return row;
+  session.outputs.store(job.key, candidate);
+  return {std::move(row), candidate};
 }
 
 }  // namespace fxt

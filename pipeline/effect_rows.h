@@ -9,6 +9,7 @@
 #include "effects/ao/ao_inputs.h"
 #include "effects/motionblur/motion_blur_inputs.h"
 #include "groundtruth/mb_truth.h"
+#include "metrics/comparison.h"
 #include "metrics/mask.h"
 #include "pipeline/result_table.h"
 #include "pipeline/sweep_plan.h"
@@ -28,14 +29,26 @@ struct AoRowTruth {
   const AoTruthJob& job;
 };
 
-ResultRow computeAoRow(SweepSession& session, const SweepPlan& plan, const RowJob& row,
-                       const AoRowTruth& truth, const AoEffectInputs& inputs, RowTimes& times);
+struct ComputedRow {
+  ResultRow row;
+  Image candidate;  // the shader's output (also kept in the session's output store)
+};
 
-ResultRow computeMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& row,
-                               const MbTruth& truth, const MbTruthJob& job,
-                               const MotionBlurInputs& inputs, RowTimes& times);
+ComputedRow computeAoRow(SweepSession& session, const SweepPlan& plan, const RowJob& row,
+                         const AoRowTruth& truth, const AoEffectInputs& inputs, RowTimes& times);
+
+ComputedRow computeMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& row,
+                                 const MbTruth& truth, const MbTruthJob& job,
+                                 const MotionBlurInputs& inputs, RowTimes& times);
 
 // all, edges, moving, static (sky is left out by each comparison's valid mask).
 std::vector<metrics::Mask> imageMasks(const Image& gbuffer);
+
+// How a shader output is compared with its truth, for rows and for anything that re-scores an
+// output against the same truth (the gate's baseline). `replicates` is the truth's; a sharp
+// frame has no per-pixel error.
+metrics::ComparisonConfig aoComparisonConfig(const Image& gbuffer, int replicates, bool errorMaps);
+metrics::ComparisonConfig motionBlurComparisonConfig(const Image& sharp, bool sharpFrame, int replicates,
+                                                     bool errorMaps);
 
 }  // namespace fxt

@@ -38,10 +38,6 @@ std::string metricUnit(const std::string& effect, const std::string& metric) {
   return "1";  // ssim, flip, affine_gain, affine_explained
 }
 
-std::string isoTime(std::chrono::system_clock::time_point t) {
-  return fmt::format("{:%Y-%m-%dT%H:%M:%S}Z", std::chrono::floor<std::chrono::seconds>(t));
-}
-
 std::string formatSummaryTableImpl(const ResultTable& rows) {
   // "fit RMSE": after the best global gain and offset (how much of the error is calibration).
   std::string out = fmt::format("| {:<12} | {:<12} | {:<22} | {:>6} | {:>4} | {:>8} | {:>8} | {:>7} | {:>9} | {:>8} |\n",
@@ -94,6 +90,10 @@ ResultTable effectRows(const ResultTable& rows, const std::string& effect) {
 }
 
 }  // namespace
+
+std::string isoUtc(std::chrono::system_clock::time_point t) {
+  return fmt::format("{:%Y-%m-%dT%H:%M:%S}Z", std::chrono::floor<std::chrono::seconds>(t));
+}
 
 std::string cpuModelName() {
   std::ifstream in("/proc/cpuinfo");
@@ -169,8 +169,8 @@ json runJson(const RunRecord& record, const SweepOutcome& o) {
   j["device"] = v.device;
   j["cpu"] = cpuModelName();
   j["threads"] = tbb::info::default_concurrency();
-  j["started_utc"] = isoTime(record.started);
-  j["finished_utc"] = isoTime(record.finished);
+  j["started_utc"] = isoUtc(record.started);
+  j["finished_utc"] = isoUtc(record.finished);
   j["seconds"] = {{"total", o.totalSeconds}, {"ground_truth", o.groundTruthSeconds},
                   {"shaders", o.shaderSeconds}, {"metrics", o.metricSeconds}};
   j["rows"] = {{"total", o.rows.rows().size()}, {"computed", o.rowsComputed}, {"reused", o.rowsReused}};

@@ -34,6 +34,9 @@ nlohmann::json runJson(const RunRecord& record, const SweepOutcome& outcome);
 
 void writeSweepOutputs(const RunRecord& record, const SweepOutcome& outcome);
 
+// "2026-12-15T07:40:40Z".
+std::string isoUtc(std::chrono::system_clock::time_point t);
+
 // "Intel(R) Xeon(R) ..." from /proc/cpuinfo ("unknown" when it cannot be read).
 std::string cpuModelName();
 

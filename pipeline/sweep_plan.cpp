@@ -165,6 +165,25 @@ SweepPlan buildPlan(const SweepSpec& spec, const Versions& versions) {
   return plan;
 }
 
+void applyFilter(SweepPlan& plan, const PlanFilter& filter) {
+  if (filter.empty()) return;
+  std::vector<RowJob> kept;
+  for (auto& row : plan.rows) {
+    const PlannedScene& s = plan.scenes[row.scene];
+    if (filter.matches(s.id, s.scene.name, effectKindName(row.effect), row.setting)) kept.push_back(std::move(row));
+  }
+  plan.rows = std::move(kept);
+  for (std::size_t i = 0; i < plan.scenes.size(); ++i) {
+    const bool any = std::any_of(plan.rows.begin(), plan.rows.end(), [&](const RowJob& r) { return r.scene == i; });
+    if (!any && plan.scenes[i].skipped.empty()) plan.scenes[i].skipped = "no row matches --filter " + filter.describe();
+  }
+}
+
+bool truthHasRows(const SweepPlan& plan, EffectKind effect, std::size_t truth) {
+  return std::any_of(plan.rows.begin(), plan.rows.end(),
+                     [&](const RowJob& r) { return r.effect == effect && r.truth == truth; });
+}
+
 std::string rowImageStem(const SweepPlan& plan, const RowJob& row) {
   const std::string& scene = plan.scenes[row.scene].id;
   const std::string radius = row.ao ? fmt::format(".r{}", row.ao->radius) : "";
@@ -192,8 +211,9 @@ std::vector<PlanStep> describePlan(const SweepPlan& plan, const GroundTruthCache
       continue;
     }
     steps.push_back({s.id, "gbuffer", "to run (one ray per pixel)"});
-    for (const auto& t : plan.aoTruths) {
-      if (t.scene != i) continue;
+    for (std::size_t ti = 0; ti < plan.aoTruths.size(); ++ti) {
+      const AoTruthJob& t = plan.aoTruths[ti];
+      if (t.scene != i || !truthHasRows(plan, EffectKind::Ao, ti)) continue;
       std::string radii;
       for (double r : t.settings.radii) radii += (radii.empty() ? "" : ",") + fmt::format("{}", r);
       const auto allCached = [&](const std::vector<std::string>& keys) {
@@ -206,8 +226,9 @@ std::vector<PlanStep> describePlan(const SweepPlan& plan, const GroundTruthCache
                          allCached(t.heightFieldKeys) ? "cached" : "to run"});
       }
     }
-    for (const auto& t : plan.mbTruths) {
-      if (t.scene != i) continue;
+    for (std::size_t ti = 0; ti < plan.mbTruths.size(); ++ti) {
+      const MbTruthJob& t = plan.mbTruths[ti];
+      if (t.scene != i || !truthHasRows(plan, EffectKind::MotionBlur, ti)) continue;
       const std::string budget = plan.mbBudgets > 1 && !t.sharpFrame ? fmt::format(" budget {}", t.budget) : "";
       steps.push_back({s.id, "truth mb" + budget,
                        t.sharpFrame ? "skipped: no motion over the shutter, truth = sharp frame"

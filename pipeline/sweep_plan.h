@@ -12,6 +12,7 @@
 #include "groundtruth/ao_settings.h"
 #include "groundtruth/gt_cache.h"
 #include "groundtruth/mb_settings.h"
+#include "pipeline/plan_filter.h"
 #include "pipeline/row_store.h"
 #include "pipeline/sweep_spec.h"
 #include "pipeline/versions.h"
@@ -72,6 +73,11 @@ struct SweepPlan {
 
 // Loads every scene (nothing is traced). Throws fxt::Error for bad settings.
 SweepPlan buildPlan(const SweepSpec& spec, const Versions& versions);
+
+// Keeps the rows the filter matches; truths no row needs are not computed (truthHasRows), and
+// scenes left without rows are skipped.
+void applyFilter(SweepPlan& plan, const PlanFilter& filter);
+[[nodiscard]] bool truthHasRows(const SweepPlan& plan, EffectKind effect, std::size_t truth);
 
 // File stems under images/ (names are never paths: built from the scene id, a file-safe form of
 // the setting and a prefix of the key, so no two jobs share one).

@@ -42,8 +42,8 @@ ResultRow withIdentity(const ResultRow& row, const SweepPlan& plan, const RowJob
 
 class PlanRunner {
  public:
-  PlanRunner(SweepSession& session, const SweepPlan& plan, SweepOutcome& outcome)
-      : session_(session), plan_(plan), outcome_(outcome),
+  PlanRunner(SweepSession& session, const SweepPlan& plan, SweepOutcome& outcome, const RowObserver& observer)
+      : session_(session), plan_(plan), outcome_(outcome), observer_(observer),
         progress_("shade + compare", plan.rows.size()) {}
 
   void runScene(std::size_t sceneIndex) {
@@ -55,9 +55,11 @@ class PlanRunner {
     const RayScene rays(planned.scene, session_.embree);
     std::optional<Image> gbuffer;
     std::vector<MbTruth> mbTruths;
+    std::vector<std::size_t> mbJobs;
     for (std::size_t t = 0; t < plan_.mbTruths.size(); ++t) {
-      if (plan_.mbTruths[t].scene != sceneIndex) continue;
+      if (plan_.mbTruths[t].scene != sceneIndex || !truthHasRows(plan_, EffectKind::MotionBlur, t)) continue;
       mbTruths.push_back(mbTruth(rays, t));
+      mbJobs.push_back(t);
       // The sharp frame is the G-buffer both effects read.
       if (!gbuffer) gbuffer = mbTruths.back().sharp;
     }
@@ -70,12 +72,11 @@ class PlanRunner {
       writeExr(*gbuffer, session_.options.output / "images" / (planned.id + ".gbuffer.exr"));
     }
     for (std::size_t t = 0; t < plan_.aoTruths.size(); ++t) {
-      if (plan_.aoTruths[t].scene == sceneIndex) runAoTruth(rays, *gbuffer, t);
+      if (plan_.aoTruths[t].scene == sceneIndex && truthHasRows(plan_, EffectKind::Ao, t)) {
+        runAoTruth(rays, *gbuffer, t);
+      }
     }
-    std::size_t mbIndex = 0;
-    for (std::size_t t = 0; t < plan_.mbTruths.size(); ++t) {
-      if (plan_.mbTruths[t].scene == sceneIndex) runMbRows(mbTruths[mbIndex++], t);
-    }
+    for (std::size_t i = 0; i < mbJobs.size(); ++i) runMbRows(mbTruths[i], mbJobs[i]);
   }
 
   void finish() { progress_.finish(); }
@@ -96,18 +97,29 @@ class PlanRunner {
     return truth;
   }
 
-  // A finished row from the store, or `compute()` run now and stored.
+  // A finished row from the store, or `compute()` run now and stored; the observer sees it
+  // with the output it was made from.
   template <typename Compute>
-  void addRow(const RowJob& job, Compute&& compute) {
+  void addRow(const RowJob& job, const Image& truth, const Image& gbuffer, const metrics::ComparisonConfig& config,
+              Compute&& compute) {
     std::optional<ResultRow> row = session_.rows.load(job.key);
+    std::optional<Image> candidate;
+    if (row && observer_) {
+      candidate = session_.outputs.load(job.key);
+      if (!candidate) row.reset();  // a row without its image cannot be judged: make both again
+    }
     if (row) {
       ++outcome_.rowsReused;
     } else {
-      row = compute();
-      session_.rows.store(job.key, *row);
+      ComputedRow computed = compute();
+      session_.rows.store(job.key, computed.row);
+      row = std::move(computed.row);
+      candidate = std::move(computed.candidate);
       ++outcome_.rowsComputed;
     }
-    outcome_.rows.add(withIdentity(*row, plan_, job));
+    ResultRow out = withIdentity(*row, plan_, job);
+    if (observer_) observer_(RowContext{plan_, job, out, *candidate, truth, gbuffer, config});
+    outcome_.rows.add(std::move(out));
     progress_.advance();
   }
 
@@ -133,19 +145,20 @@ class PlanRunner {
     const AoCamera camera = aoCamera(scene.worldTransform(scene.camera.node, scene.shutter.center),
                                      scene.camera.fovYDegrees, scene.camera.nearPlane, scene.camera.farPlane);
     std::optional<AoEffectInputs> inputs;
+    const metrics::ComparisonConfig config = aoComparisonConfig(gbuffer, job.settings.replicates, false);
     for (const RowJob& row : plan_.rows) {
       if (row.effect != EffectKind::Ao || row.truth != t) continue;
-      addRow(row, [&] {
+      addRow(row, truth.result.images[row.radiusIndex], gbuffer, config, [&] {
         if (!inputs) inputs = aoEffectInputs(gbuffer, camera);
         const std::size_t j = row.radiusIndex;
         const AoRowTruth rowTruth{gbuffer, truth.result.images[j],
                                   heightField ? &heightField->result.images[j] : nullptr, job};
         RowTimes times;
-        ResultRow r = computeAoRow(session_, plan_, row, rowTruth, *inputs, times);
+        ComputedRow r = computeAoRow(session_, plan_, row, rowTruth, *inputs, times);
         outcome_.shaderSeconds += times.shaderSeconds;
         outcome_.metricSeconds += times.metricSeconds;
-        r.set("gt.from_cache", truth.fromCache);
-        r.set("gt.seconds", truth.fromCache ? std::numeric_limits<double>::quiet_NaN() : truth.result.stats.seconds);
+        r.row.set("gt.from_cache", truth.fromCache);
+        r.row.set("gt.seconds", truth.fromCache ? std::numeric_limits<double>::quiet_NaN() : truth.result.stats.seconds);
         return r;
       });
     }
@@ -154,17 +167,19 @@ class PlanRunner {
   void runMbRows(const MbTruth& truth, std::size_t t) {
     const MbTruthJob& job = plan_.mbTruths[t];
     std::optional<MotionBlurInputs> inputs;
+    const metrics::ComparisonConfig config =
+        motionBlurComparisonConfig(truth.sharp, truth.sharpFrame, job.settings.replicates, false);
     for (const RowJob& row : plan_.rows) {
       if (row.effect != EffectKind::MotionBlur || row.truth != t) continue;
-      addRow(row, [&] {
+      addRow(row, truth.blurred, truth.sharp, config, [&] {
         if (!inputs) inputs = motionBlurInputs(truth.sharp);
         RowTimes times;
-        ResultRow r = computeMotionBlurRow(session_, plan_, row, truth, job, *inputs, times);
+        ComputedRow r = computeMotionBlurRow(session_, plan_, row, truth, job, *inputs, times);
         outcome_.shaderSeconds += times.shaderSeconds;
         outcome_.metricSeconds += times.metricSeconds;
-        r.set("gt.from_cache", truth.fromCache);
-        r.set("gt.seconds", truth.fromCache || truth.sharpFrame ? std::numeric_limits<double>::quiet_NaN()
-                                                                 : truth.stats.seconds);
+        r.row.set("gt.from_cache", truth.fromCache);
+        r.row.set("gt.seconds", truth.fromCache || truth.sharpFrame ? std::numeric_limits<double>::quiet_NaN()
+                                                                     : truth.stats.seconds);
         return r;
       });
     }
@@ -173,6 +188,7 @@ class PlanRunner {
   SweepSession& session_;
   const SweepPlan& plan_;
   SweepOutcome& outcome_;
+  const RowObserver& observer_;
   Progress progress_;
 };
 
@@ -180,18 +196,21 @@ class PlanRunner {
 
 std::vector<PlanStep> planSweep(const SweepSpec& spec, const RunOptions& options) {
   SweepSession session(options);  // the row keys name the device and the shaders' hash
-  return describePlan(buildPlan(spec, session.versions), session.cache, session.rows);
+  SweepPlan plan = buildPlan(spec, session.versions);
+  applyFilter(plan, options.filter);
+  return describePlan(plan, session.cache, session.rows);
 }
 
-SweepOutcome runSweep(const SweepSpec& spec, const RunOptions& options) {
+SweepOutcome runSweep(const SweepSpec& spec, const RunOptions& options, const RowObserver& observer) {
   const auto started = std::chrono::system_clock::now();
   Stopwatch total;
   SweepSession session(options);
-  const SweepPlan plan = buildPlan(spec, session.versions);
+  SweepPlan plan = buildPlan(spec, session.versions);
+  applyFilter(plan, options.filter);
   if (plan.rows.empty()) {
     throw makeError("sweep '{}': the plan has no rows: no scene asks for an effect the spec has "
-                    "settings for (fxtruth scenes lists what each scene asks for)",
-                    spec.name);
+                    "settings for{} (fxtruth scenes lists what each scene asks for)",
+                    spec.name, options.filter.empty() ? "" : ", or --filter " + options.filter.describe() + " matches none");
   }
   spdlog::info("sweep '{}': {} scenes, {} rows ({} AO, {} motion-blur truths), on {}", spec.name,
                plan.scenes.size(), plan.rows.size(), plan.aoTruths.size(), plan.mbTruths.size(),
@@ -200,8 +219,9 @@ SweepOutcome runSweep(const SweepSpec& spec, const RunOptions& options) {
     for (const auto& note : s.scene.notes) spdlog::info("{}: {}", s.id, note);
   }
   SweepOutcome outcome;
+  outcome.versions = session.versions;
   {
-    PlanRunner runner(session, plan, outcome);
+    PlanRunner runner(session, plan, outcome, observer);
     for (std::size_t i = 0; i < plan.scenes.size(); ++i) runner.runScene(i);
     runner.finish();
   }

@@ -4,9 +4,12 @@
 // summary (sweep_outputs.h); a rerun after an interrupt redoes only what is missing.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "core/image.h"
+#include "metrics/comparison.h"
 #include "pipeline/result_table.h"
 #include "pipeline/sweep_plan.h"
 #include "pipeline/sweep_session.h"
@@ -28,10 +31,26 @@ struct SweepOutcome {
   int rowsReused = 0;
   int truthComputed = 0;
   int truthReused = 0;
+  Versions versions;  // of this run: what its rows' keys name
 };
 
-// Throws fxt::Error when the plan has no rows (a spec that runs nothing is a mistake, not a pass).
-SweepOutcome runSweep(const SweepSpec& spec, const RunOptions& options);
+// Everything one finished row was made from, for whatever judges rows beyond their metrics
+// (the gate re-scores its baseline's output against the same truth).
+struct RowContext {
+  const SweepPlan& plan;
+  const RowJob& job;
+  const ResultRow& row;
+  const Image& candidate;  // the shader's output
+  const Image& truth;      // AO: the radius's truth; motion blur: the integrated truth
+  const Image& gbuffer;    // the sharp frame both effects read
+  const metrics::ComparisonConfig& config;  // how `candidate` was compared with `truth`
+};
+using RowObserver = std::function<void(const RowContext&)>;
+
+// Throws fxt::Error when the plan has no rows (a spec that runs nothing is a mistake, not a
+// pass). `observer` (may be empty) sees every row, computed or from the store; a stored row
+// whose output image is missing from the store is computed again.
+SweepOutcome runSweep(const SweepSpec& spec, const RunOptions& options, const RowObserver& observer = {});
 
 // The readable table of a run: scene, effect, setting, radius, taps, RMSE, FLIP, bias, ms.
 std::string formatSummaryTable(const ResultTable& rows);

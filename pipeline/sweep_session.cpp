@@ -2,7 +2,7 @@
 
 namespace fxt {
 
-SweepSession::SweepSession(const RunOptions& o) : options(o), cache(o.cache), rows(o.cache / "rows") {
+SweepSession::SweepSession(const RunOptions& o) : options(o), cache(o.cache), rows(o.cache / "rows"), outputs(o.cache / "outputs") {
   vk::VulkanOptions vo;
   vo.device = o.device;
   vulkan = std::make_unique<vk::VulkanContext>(vo);

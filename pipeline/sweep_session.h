@@ -11,6 +11,7 @@
 #include "effects/vulkan/vulkan_context.h"
 #include "groundtruth/embree_device.h"
 #include "groundtruth/gt_cache.h"
+#include "pipeline/plan_filter.h"
 #include "pipeline/row_store.h"
 #include "pipeline/versions.h"
 
@@ -23,6 +24,7 @@ struct RunOptions {
   std::filesystem::path shaders;              // shader folder ("" = the built-in one)
   bool images = true;                         // shader outputs and error maps as EXR
   std::vector<std::string> commandLine;       // recorded in run.json
+  PlanFilter filter;                          // which rows of the plan run
 };
 
 struct SweepSession {
@@ -31,6 +33,7 @@ struct SweepSession {
   const RunOptions& options;
   GroundTruthCache cache;
   RowStore rows;
+  GroundTruthCache outputs;  // each row's shader output, by the row's key (the gate reads them)
   std::unique_ptr<vk::VulkanContext> vulkan;
   std::unique_ptr<vk::GlslCompiler> compiler;
   Versions versions;

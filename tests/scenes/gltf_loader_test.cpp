@@ -987,7 +987,11 @@ TEST(GltfScenes, FramingCameraSeesTheBoundingBox) {
   EXPECT_EQ(scene.source, file);
   EXPECT_EQ(scene.resolution, ivec2(640, 360));
   EXPECT_TRUE(scene.effects.ambientOcclusion);
-  EXPECT_TRUE(scene.effects.motionBlur);
+  // Nothing moves: no motion blur to measure; both decisions are reported.
+  EXPECT_FALSE(scene.effects.motionBlur);
+  ASSERT_EQ(scene.notes.size(), 2u);
+  EXPECT_NE(scene.notes[0].find("framed automatically"), std::string::npos) << scene.notes[0];
+  EXPECT_NE(scene.notes[1].find("motion blur not planned"), std::string::npos) << scene.notes[1];
   const double radius = 0.5 * std::sqrt(5.0);  // half the box diagonal
   ASSERT_EQ(scene.effects.aoRadii.size(), 1u);
   EXPECT_NEAR(scene.effects.aoRadii[0], 0.1 * radius, 1e-6);

@@ -1,0 +1,168 @@
+#include "pipeline/baseline.h"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "core/content_hash.h"
+#include "core/error.h"
+#include "core/file_name.h"
+#include "core/image_io.h"
+#include "groundtruth/gt_cache.h"
+
+namespace fxt {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+json cellJson(const Cell& cell) {
+  return std::visit(
+      [](const auto& v) -> json {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, double>) {
+          if (std::isnan(v)) return nullptr;
+          if (std::isinf(v)) return v > 0 ? "inf" : "-inf";  // kept exact: PSNR of a perfect match
+          return v;
+        } else {
+          return v;
+        }
+      },
+      cell);
+}
+
+ResultRow rowOf(const json& cells, const std::string& where) {
+  if (!cells.is_array()) throw makeError("{}: expected a list of [column, value] pairs", where);
+  ResultRow row;
+  for (const auto& c : cells) {
+    if (!c.is_array() || c.size() != 2 || !c[0].is_string()) throw makeError("{}: a cell is not [column, value]", where);
+    const std::string name = c[0].get<std::string>();
+    const json& v = c[1];
+    if (v.is_boolean()) {
+      row.set(name, v.get<bool>());
+    } else if (v.is_number_integer()) {
+      row.set(name, v.get<std::int64_t>());
+    } else if (v.is_number()) {
+      row.set(name, v.get<double>());
+    } else if (v.is_null()) {
+      row.set(name, std::numeric_limits<double>::quiet_NaN());
+    } else if (v.is_string() && (v == "inf" || v == "-inf") && name.find('.') != std::string::npos) {
+      row.set(name, v == "inf" ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity());
+    } else if (v.is_string()) {
+      row.set(name, v.get<std::string>());
+    } else {
+      throw makeError("{}: {}: unexpected value {}", where, name, v.dump());
+    }
+  }
+  return row;
+}
+
+json rowJson(const ResultRow& row) {
+  json cells = json::array();
+  for (const auto& [name, cell] : row.cells()) cells.push_back(json::array({name, cellJson(cell)}));
+  return cells;
+}
+
+}  // namespace
+
+std::string rowIdentity(const ResultRow& row) {
+  std::string id = row.text("scene_id") + "/" + row.text("effect") + "/" + row.text("setting");
+  if (row.text("effect") == "ao") id += "/r=" + row.text("radius");
+  return id + "/budget " + row.text("gt.budget");
+}
+
+bool filterMatchesRow(const PlanFilter& filter, const ResultRow& row) {
+  return filter.matches(row.text("scene_id"), row.text("scene"), row.text("effect"), row.text("setting"));
+}
+
+Baseline loadBaseline(const fs::path& folder) {
+  const fs::path file = folder / "baseline.json";
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    throw makeError("{}: no baseline here (make one with `fxtruth baseline create SPEC --baseline {}`)",
+                    file.string(), folder.string());
+  }
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  json doc;
+  try {
+    doc = json::parse(text.str());
+  } catch (const json::exception& e) {
+    throw makeError("{}: malformed JSON: {}", file.string(), e.what());
+  }
+  if (!doc.is_object() || doc.value("format", "") != kBaselineFormat) {
+    throw makeError("{}: not a {} file", file.string(), kBaselineFormat);
+  }
+  Baseline b;
+  b.meta = doc.value("meta", json::object());
+  const json entries = doc.value("entries", json::array());
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const std::string where = fmt::format("{}: entries[{}]", file.string(), i);
+    const json& e = entries[i];
+    if (!e.is_object() || !e.contains("row") || !e.contains("image") || !e.contains("image_checksum")) {
+      throw makeError("{}: expected row, image and image_checksum", where);
+    }
+    BaselineEntry entry;
+    entry.row = rowOf(e["row"], where);
+    entry.image = e["image"].get<std::string>();
+    entry.imageChecksum = e["image_checksum"].get<std::string>();
+    // Image names come from the file: names are never paths outside the folder.
+    if (entry.image.find("..") != std::string::npos || fs::path(entry.image).is_absolute()) {
+      throw makeError("{}: image '{}' is not inside the baseline folder", where, entry.image);
+    }
+    const std::string id = rowIdentity(entry.row);
+    if (!b.entries.emplace(id, std::move(entry)).second) throw makeError("{}: row '{}' twice", where, id);
+  }
+  return b;
+}
+
+Image loadBaselineImage(const fs::path& folder, const BaselineEntry& entry) {
+  const fs::path path = folder / entry.image;
+  Image image = readExr(path);
+  if (GroundTruthCache::pixelChecksum(image) != entry.imageChecksum) {
+    throw makeError("{}: the image does not match the checksum baseline.json records (edited or damaged); "
+                    "recreate the baseline",
+                    path.string());
+  }
+  return image;
+}
+
+BaselineWriter::BaselineWriter(fs::path folder) : folder_(std::move(folder)) {
+  fs::create_directories(folder_ / "images");
+}
+
+void BaselineWriter::add(const ResultRow& row, const Image& image) {
+  const std::string id = rowIdentity(row);
+  BaselineEntry entry;
+  entry.row = row;
+  entry.imageChecksum = GroundTruthCache::pixelChecksum(image);
+  entry.image = "images/" + safeFileStem(id) + "." + ContentHash().text(id).hex().substr(0, 8) + ".exr";
+  writeExr(image, folder_ / entry.image);
+  entries_[id] = std::move(entry);
+}
+
+void BaselineWriter::keep(const Baseline& previous, const fs::path& previousFolder) {
+  for (const auto& [id, entry] : previous.entries) {
+    if (entries_.count(id)) continue;
+    if (fs::weakly_canonical(previousFolder) != fs::weakly_canonical(folder_)) {
+      const Image image = loadBaselineImage(previousFolder, entry);
+      add(entry.row, image);
+    } else {
+      entries_[id] = entry;
+    }
+  }
+}
+
+void BaselineWriter::commit(const json& meta) {
+  json entries = json::array();
+  for (const auto& [id, e] : entries_) {
+    entries.push_back({{"id", id}, {"row", rowJson(e.row)}, {"image", e.image}, {"image_checksum", e.imageChecksum}});
+  }
+  const json doc = {{"format", kBaselineFormat}, {"meta", meta}, {"entries", entries}};
+  writeTextAtomically(folder_ / "baseline.json", doc.dump(1) + "\n");
+}
+
+}  // namespace fxt

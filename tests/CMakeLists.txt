@@ -51,7 +51,7 @@ set(FXTRUTH_FLIP_PYTHON "${PROJECT_SOURCE_DIR}/build/pyenv/bin/python" CACHE FIL
     "Python with flip-evaluator 1.7, for the FLIP parity test")
 fxtruth_test(pipeline_tests
   SOURCES pipeline/result_table_test.cpp pipeline/sweep_test.cpp pipeline/sweep_plan_test.cpp
-          pipeline/sweep_outputs_test.cpp
+          pipeline/sweep_outputs_test.cpp pipeline/tolerances_test.cpp
   LIBS fxtruth::pipeline nlohmann_json::nlohmann_json GTest::gmock)
 # The tidy-tables check loads a run's tables in pandas (the same venv: tools/bootstrap.sh --tests).
 target_compile_definitions(pipeline_tests PRIVATE

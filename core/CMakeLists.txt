@@ -6,6 +6,7 @@ add_library(fxtruth_core
   progress.cpp
   sampling.cpp
   content_hash.cpp
+  file_name.cpp
 )
 add_library(fxtruth::core ALIAS fxtruth_core)
 target_include_directories(fxtruth_core PUBLIC ${PROJECT_SOURCE_DIR})

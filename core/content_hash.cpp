@@ -33,7 +33,9 @@ ContentHash& ContentHash::bytes(const void* data, std::size_t size) {
     mix(w);
   }
   std::uint64_t tail = 0;
-  std::memcpy(&tail, p + i, size - i);
+  // memcpy from a null pointer is undefined even for 0 bytes (an empty vector's data() may be
+  // null), so the empty tail is not copied.
+  if (size > i) std::memcpy(&tail, p + i, size - i);
   mix(tail ^ (static_cast<std::uint64_t>(size - i) << 56));
   length_ += size;
   return *this;

@@ -10,6 +10,8 @@ add_library(fxtruth_scenes
   procedural_shapes.cpp
   scene_library.cpp
   scene_hash.cpp
+  asset_path.cpp
+  scene_limits.cpp
 )
 add_library(fxtruth::scenes ALIAS fxtruth_scenes)
 target_link_libraries(fxtruth_scenes

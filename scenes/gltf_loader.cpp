@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <fstream>
 #include <initializer_list>
 #include <limits>
 #include <map>
@@ -21,6 +22,7 @@
 
 #include "core/error.h"
 #include "core/image_io.h"
+#include "scenes/scene_limits.h"
 
 namespace fxt {
 
@@ -241,6 +243,95 @@ struct AccessorView {
   }
 };
 
+// Every file tinygltf opens (the glTF itself, external buffers and images) passes through here:
+// the path must lie inside the scene's folder (symlinks resolved) unless allowed, and be a
+// regular file. tinygltf joins a URI to the glTF's folder, then tries it relative to the working
+// directory; that fallback is refused, so a URI always means one file. An absolute URI means
+// that path (and so is outside unless allowed). A refusal is kept and reported after loading,
+// because tinygltf treats an unreadable image as a mere warning.
+class AssetGate {
+ public:
+  AssetGate(const fs::path& glTF, const fs::path& folder, bool allowOutside)
+      : folder_(resolvedPath(folder)), gltfFolder_(glTF.parent_path()), allowOutside_(allowOutside) {
+    // tinygltf's base folder is exactly this (GetBaseDir), joined with '/' (JoinPath).
+    const std::string file = glTF.string();
+    const std::size_t slash = file.find_last_of("/\\");
+    base_ = slash == std::string::npos ? std::string() : file.substr(0, slash);
+  }
+
+  tinygltf::FsCallbacks callbacks() {
+    return {&AssetGate::exists, &AssetGate::expand, &AssetGate::read, nullptr, this};
+  }
+
+  [[nodiscard]] const std::string& refusal() const { return refusal_; }
+
+ private:
+  // The file `path` (as tinygltf joined it) means, or nullopt when it must not be opened.
+  std::optional<fs::path> admit(const std::string& path) {
+    if (path.rfind("./", 0) == 0) return std::nullopt;  // the working-directory fallback
+    const std::string prefix = base_.empty() ? std::string() : base_ + "/";
+    const std::string uri = path.rfind(prefix, 0) == 0 ? path.substr(prefix.size()) : path;
+    if (uri.find('\0') != std::string::npos) {
+      refuse(fmt::format("the asset path '{}' contains a NUL character", uri.c_str()));
+      return std::nullopt;
+    }
+    const fs::path resolved = resolvedPath(uri.rfind('/', 0) == 0 ? fs::path(uri) : gltfFolder_ / uri);
+    if (!allowOutside_ && !isInsideFolder(resolved, folder_)) {
+      refuse(outsideFolderMessage(uri, resolved, folder_));
+      return std::nullopt;
+    }
+    std::error_code ec;
+    if (fs::is_regular_file(resolved, ec)) return resolved;
+    if (fs::exists(resolved, ec)) {
+      refuse(fmt::format("the asset '{}' ({}) is {}, not a regular file", uri, resolved.string(),
+                         fileKind(resolved)));
+    }
+    return std::nullopt;
+  }
+
+  void refuse(std::string why) {
+    if (refusal_.empty()) refusal_ = std::move(why);
+  }
+
+  static bool exists(const std::string& path, void* self) {
+    return static_cast<AssetGate*>(self)->admit(path).has_value();
+  }
+
+  // No expansion of '~' or '$VAR': a URI names a file relative to the glTF, nothing else.
+  static std::string expand(const std::string& path, void*) { return path; }
+
+  static bool read(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                   void* self) {
+    const auto file = static_cast<AssetGate*>(self)->admit(path);
+    if (!file) {
+      if (err) *err += "refused: " + path + "\n";
+      return false;
+    }
+    std::ifstream in(*file, std::ios::binary);
+    if (!in) {
+      if (err) *err += "cannot open " + file->string() + "\n";
+      return false;
+    }
+    out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (in.bad()) {
+      if (err) *err += "cannot read " + file->string() + "\n";
+      return false;
+    }
+    // tinygltf reads byte 0 of what it gets without looking (as its own reader refuses this).
+    if (out->empty()) {
+      if (err) *err += "the file is empty: " + file->string() + "\n";
+      return false;
+    }
+    return true;
+  }
+
+  fs::path folder_;      // the scene's folder, resolved
+  fs::path gltfFolder_;  // relative URIs resolve here
+  bool allowOutside_;
+  std::string base_;
+  std::string refusal_;
+};
+
 // A node's `matrix` as TRS. glTF only allows matrices that are TRS products; anything else
 // (shear, projection, a zero scale) cannot be animated or interpolated as a TransformTrack.
 std::optional<Trs> decomposeMatrix(const dmat4& m, std::string* why) {
@@ -294,9 +385,9 @@ class Importer {
       throw makeError("{}: framesPerSecond must be positive and finite, got {}", fileName_,
                       scene_.framesPerSecond);
     }
-    if (!std::isfinite(options_.animationStartSeconds)) {
-      throw makeError("{}: animation start time must be finite, got {}", fileName_,
-                      options_.animationStartSeconds);
+    if (!(std::abs(options_.animationStartSeconds) <= limits::kMaxSeconds)) {
+      throw makeError("{}: animation start time must be finite and at most {} s, got {}",
+                      fileName_, limits::kMaxSeconds, options_.animationStartSeconds);
     }
     load();
     nodeMap_.assign(model_.nodes.size(), -1);
@@ -321,15 +412,26 @@ class Importer {
     if (ext != ".gltf" && ext != ".glb") {
       throw makeError("{}: not a glTF file (expected the extension .gltf or .glb)", fileName_);
     }
+    requireRegularFile(file_, fmt::format("{}: cannot open glTF", fileName_));
     std::error_code ec;
-    if (!fs::is_regular_file(file_, ec)) {
-      throw makeError("{}: no such glTF file", fileName_);
-    }
+    // An absolute path, so that the gate can tell tinygltf's working-directory fallback apart.
+    const fs::path absolute = fs::absolute(file_);
+    AssetGate gate(absolute,
+                   options_.assetFolder.empty() ? absolute.parent_path() : options_.assetFolder,
+                   options_.allowOutsideAssets);
     tinygltf::TinyGLTF loader;
+    loader.SetFsCallbacks(gate.callbacks());
     std::string err;
     std::string warn;
-    const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model_, &err, &warn, fileName_)
-                                  : loader.LoadASCIIFromFile(&model_, &err, &warn, fileName_);
+    bool ok = false;
+    try {
+      ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model_, &err, &warn, absolute.string())
+                         : loader.LoadASCIIFromFile(&model_, &err, &warn, absolute.string());
+    } catch (const std::exception& e) {
+      // tinygltf parses untrusted bytes; whatever it throws on them is bad input, not a bug here.
+      throw makeError("{}: cannot load glTF: {}", fileName_, e.what());
+    }
+    if (!gate.refusal().empty()) throw makeError("{}: {}", fileName_, gate.refusal());
     if (!ok) {
       std::string why = oneLine(err);
       const std::string warnings = oneLine(warn);
@@ -465,6 +567,9 @@ class Importer {
       std::string why;
       const auto trs = decomposeMatrix(m, &why);
       if (!trs) throw makeError("{}: matrix is not a translation-rotation-scale: {}", where, why);
+      limits::checkTranslation(trs->translation, limits::kMaxObjectCoordinate,
+                               where + ": matrix translation");
+      limits::checkScale(trs->scale, where + ": matrix scale");
       return *trs;
     }
     Trs trs;
@@ -473,6 +578,7 @@ class Importer {
         throw makeError("{}: translation must be 3 finite numbers", where);
       }
       trs.translation = dvec3(gn.translation[0], gn.translation[1], gn.translation[2]);
+      limits::checkTranslation(trs.translation, limits::kMaxObjectCoordinate, where + ": translation");
     }
     if (!gn.rotation.empty()) {
       if (gn.rotation.size() != 4 || !finite(gn.rotation)) {
@@ -480,7 +586,7 @@ class Importer {
       }
       // glTF stores x, y, z, w; glm's constructor takes w first.
       const dquat q(gn.rotation[3], gn.rotation[0], gn.rotation[1], gn.rotation[2]);
-      if (!(glm::length(q) > 1e-6)) throw makeError("{}: rotation quaternion is zero", where);
+      limits::checkQuaternion(q, where + ": rotation");
       trs.rotation = glm::normalize(q);
     }
     if (!gn.scale.empty()) {
@@ -488,6 +594,7 @@ class Importer {
         throw makeError("{}: scale must be 3 finite numbers", where);
       }
       trs.scale = dvec3(gn.scale[0], gn.scale[1], gn.scale[2]);
+      limits::checkScale(trs.scale, where + ": scale");
     }
     return trs;
   }
@@ -508,17 +615,18 @@ class Importer {
     if (!(p.yfov > 0.0 && p.yfov < kPi)) {
       throw makeError("{}: yfov must be in (0, pi) radians, got {}", where, p.yfov);
     }
-    if (!(p.znear > 0.0) || !std::isfinite(p.znear)) {
-      throw makeError("{}: znear must be positive, got {}", where, p.znear);
+    if (!(p.znear >= limits::kMinNear && p.znear <= limits::kMaxWorldCoordinate)) {
+      throw makeError("{}: znear must lie in [{}, {}], got {}", where, limits::kMinNear,
+                      limits::kMaxWorldCoordinate, p.znear);
     }
     GltfCamera camera;
     camera.node = sceneNode;
     camera.fovYDegrees = p.yfov * 180.0 / kPi;
     camera.nearPlane = p.znear;
     if (p.zfar != 0.0) {  // tinygltf's 0 is glTF's absent zfar: an infinite projection
-      if (!(p.zfar > p.znear) || !std::isfinite(p.zfar)) {
-        throw makeError("{}: zfar must be greater than znear ({}), got {}", where, p.znear,
-                        p.zfar);
+      if (!(p.zfar > p.znear) || !(p.zfar <= limits::kMaxFar)) {
+        throw makeError("{}: zfar must be greater than znear ({}) and at most {}, got {}", where,
+                        p.znear, limits::kMaxFar, p.zfar);
       }
       camera.farPlane = p.zfar;
     } else if (!(camera.farPlane > camera.nearPlane)) {
@@ -930,6 +1038,12 @@ class Importer {
         for (std::size_t i = 0; i < out.count; ++i) {
           const dvec3 v(out.value(i, 0), out.value(i, 1), out.value(i, 2));
           if (!isFinite(v)) throw makeError("{}: key {} is not finite", where, i);
+          const std::string key = fmt::format("{}: key {}", where, i);
+          if (path == "scale") {
+            limits::checkScale(v, key);
+          } else {
+            limits::checkTranslation(v, limits::kMaxObjectCoordinate, key);
+          }
           keys.values.push_back(v);
         }
         (path == "translation" ? track.translationKeys : track.scaleKeys) = std::move(keys);
@@ -946,7 +1060,10 @@ class Importer {
     std::vector<double> times(in.count);
     for (std::size_t i = 0; i < in.count; ++i) {
       const double seconds = in.value(i, 0);
-      if (!std::isfinite(seconds)) throw makeError("{}: key time {} is not finite", where, i);
+      if (!(std::abs(seconds) <= limits::kMaxSeconds)) {
+        throw makeError("{}: key time {} = {} s is beyond |t| <= {} s", where, i, seconds,
+                        limits::kMaxSeconds);
+      }
       times[i] = (seconds - options_.animationStartSeconds) * scene_.framesPerSecond;
       // Checked after the conversion, since that is what the track needs.
       if (i > 0 && !(times[i] > times[i - 1])) {
@@ -1011,16 +1128,19 @@ GltfImport importGltf(Scene& scene, const fs::path& file, int parentNode,
   return Importer(scene, file, options).run(parentNode);
 }
 
-Scene loadGltfScene(const fs::path& file) {
+Scene loadGltfScene(const fs::path& file, const SceneLoadOptions& options) {
   Scene scene;
   scene.name = file.stem().string();
+  limits::checkName(scene.name, fmt::format("{}: the file name (the scene's name)", file.string()));
   scene.description = fmt::format("glTF {}", file.filename().string());
   scene.source = file;
   scene.resolution = ivec2(640, 360);
   Node root;
   root.name = scene.name;
   const int rootNode = scene.addNode(std::move(root));
-  const GltfImport import = importGltf(scene, file, rootNode);
+  GltfImportOptions gltf;
+  gltf.allowOutsideAssets = options.allowOutsideAssets;
+  const GltfImport import = importGltf(scene, file, rootNode, gltf);
   if (import.instances == 0) {
     throw makeError("{}: the glTF scene has no triangle meshes", file.string());
   }
@@ -1061,6 +1181,7 @@ Scene loadGltfScene(const fs::path& file) {
   scene.lighting.ambient = 0.3;
   scene.lighting.strength = 0.7;
   scene.lighting.toLight = glm::normalize(dvec3(0.3, 1.0, 0.5));
+  limits::checkSceneMagnitudes(scene, file.string());
   return scene;
 }
 

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "scenes/asset_path.h"
 #include "scenes/mesh_validation.h"
 #include "scenes/scene.h"
 
@@ -17,6 +18,10 @@ struct GltfImportOptions {
   // Scene::framesPerSecond: frames = (seconds - animationStartSeconds) * framesPerSecond.
   double animationStartSeconds = 0.0;
   int animation = 0;  // which glTF animation drives the nodes (-1: none)
+  // Buffers and images must resolve inside this folder (empty: the glTF's own folder); a
+  // manifest passes its own folder, the scene's.
+  std::filesystem::path assetFolder;
+  bool allowOutsideAssets = false;
 };
 
 struct GltfCamera {
@@ -34,12 +39,15 @@ struct GltfImport {
 
 // Appends the glTF's default scene (or scene 0) to `scene` under `parentNode` (-1: as roots).
 // Every file read is appended to scene.assetFiles. Throws fxt::Error naming the file and the
-// element (mesh, accessor, animation channel) for malformed, truncated or unsupported input.
+// element (mesh, accessor, animation channel) for malformed, truncated or unsupported input,
+// for a number out of range (scenes/scene_limits.h) and for a buffer or image URI outside the
+// asset folder or not a regular file.
 GltfImport importGltf(Scene& scene, const std::filesystem::path& file, int parentNode,
                       const GltfImportOptions& options = {});
 
 // A whole scene from one glTF file: its first camera if it has one, otherwise a camera that
-// frames the bounding box; both effects requested; 640x360.
-Scene loadGltfScene(const std::filesystem::path& file);
+// frames the bounding box; both effects requested; 640x360. Its assets stay in its folder unless
+// options allow otherwise; the composed scene is range-checked like a manifest's.
+Scene loadGltfScene(const std::filesystem::path& file, const SceneLoadOptions& options = {});
 
 }  // namespace fxt

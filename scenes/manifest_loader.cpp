@@ -10,6 +10,7 @@
 #include "scenes/json_fields.h"
 #include "scenes/mesh_validation.h"
 #include "scenes/procedural_shapes.h"
+#include "scenes/scene_limits.h"
 
 namespace fxt {
 
@@ -19,7 +20,7 @@ using nlohmann::json;
 namespace {
 
 constexpr int kMaxResolution = 16384;
-constexpr double kMaxExtent = 1e7;  // meters; beyond this float geometry is meaningless
+constexpr double kMaxExtent = limits::kMaxWorldCoordinate;  // meters, sizes of shapes
 
 std::string indexed(const std::string& where, std::size_t i) {
   return where + "[" + std::to_string(i) + "]";
@@ -52,12 +53,16 @@ std::optional<dquat> readRotation(JsonFields& f) {
   if (f.has("rotation_deg") && f.has("rotation_quat")) {
     throw makeError("{}: give either rotation_deg or rotation_quat, not both", f.at("rotation_deg"));
   }
-  if (f.has("rotation_deg")) return eulerXyzDegrees(f.vector3("rotation_deg"));
+  if (f.has("rotation_deg")) {
+    const dvec3 deg = f.vector3("rotation_deg");
+    limits::checkDegrees(deg, f.at("rotation_deg"));
+    return eulerXyzDegrees(deg);
+  }
   if (f.has("rotation_quat")) {
     auto q = f.numbers("rotation_quat");
     if (q.size() != 4) throw makeError("{}: expected [x, y, z, w]", f.at("rotation_quat"));
     const dquat r(q[3], q[0], q[1], q[2]);
-    if (glm::length(r) < 1e-6) throw makeError("{}: zero quaternion", f.at("rotation_quat"));
+    limits::checkQuaternion(r, f.at("rotation_quat"));
     return glm::normalize(r);
   }
   return std::nullopt;
@@ -67,12 +72,7 @@ std::optional<dvec3> readScale(JsonFields& f) {
   if (!f.has("scale")) return std::nullopt;
   const json& v = *f.value("scale");
   dvec3 s = v.is_number() ? dvec3(f.number("scale")) : f.vector3("scale");
-  for (int i = 0; i < 3; ++i) {
-    if (s[i] == 0.0 || std::abs(s[i]) > kMaxExtent) {
-      throw makeError("{}: component {} = {} must be nonzero and at most {}", f.at("scale"), i, s[i],
-                      kMaxExtent);
-    }
-  }
+  limits::checkScale(s, f.at("scale"));
   return s;
 }
 
@@ -81,6 +81,7 @@ Trs readTransform(const json* v, const std::string& where) {
   if (!v) return trs;
   JsonFields f(*v, where);
   trs.translation = f.vector3("translation", dvec3(0.0));
+  limits::checkTranslation(trs.translation, limits::kMaxWorldCoordinate, f.at("translation"));
   if (auto r = readRotation(f)) trs.rotation = *r;
   if (auto s = readScale(f)) trs.scale = *s;
   f.rejectUnknown();
@@ -107,6 +108,9 @@ void readKeyframes(const json& v, const std::string& where, TransformTrack& trac
   for (std::size_t i = 0; i < keys->size(); ++i) {
     JsonFields k((*keys)[i], indexed(f.at("keys"), i));
     const double t = k.number("t");
+    if (!(std::abs(t) <= limits::kMaxFrameTime)) {
+      throw makeError("{}: {} frames is beyond |t| <= {}", k.at("t"), t, limits::kMaxFrameTime);
+    }
     auto push = [&](auto& channel, auto value, const char* name) {
       if (!channel.times.empty() && !(t > channel.times.back())) {
         throw makeError("{}: key times for '{}' must increase ({} after {})", k.at("t"), name, t,
@@ -115,7 +119,11 @@ void readKeyframes(const json& v, const std::string& where, TransformTrack& trac
       channel.times.push_back(t);
       channel.values.push_back(value);
     };
-    if (k.has("translation")) push(track.translationKeys, k.vector3("translation"), "translation");
+    if (k.has("translation")) {
+      const dvec3 p = k.vector3("translation");
+      limits::checkTranslation(p, limits::kMaxWorldCoordinate, k.at("translation"));
+      push(track.translationKeys, p, "translation");
+    }
     if (auto r = readRotation(k)) push(track.rotationKeys, *r, "rotation");
     if (auto s = readScale(k)) push(track.scaleKeys, *s, "scale");
     k.rejectUnknown();
@@ -127,7 +135,10 @@ void readMotion(const json* v, const std::string& where, TransformTrack& track) 
   if (!v) return;
   JsonFields f(*v, where);
   track.linearVelocity = f.vector3("linear_velocity", dvec3(0.0));
-  track.angularVelocity = glm::radians(f.vector3("angular_velocity_deg", dvec3(0.0)));
+  limits::checkVelocity(track.linearVelocity, f.at("linear_velocity"));
+  const dvec3 spin = f.vector3("angular_velocity_deg", dvec3(0.0));
+  limits::checkDegrees(spin, f.at("angular_velocity_deg"));
+  track.angularVelocity = glm::radians(spin);
   if (const json* k = f.value("keyframes")) readKeyframes(*k, f.at("keyframes"), track);
   f.rejectUnknown();
 }
@@ -137,22 +148,6 @@ DegenerateTriangles readDegeneratePolicy(JsonFields& f) {
   if (s == "error") return DegenerateTriangles::Error;
   if (s == "drop") return DegenerateTriangles::Drop;
   throw makeError("{}: unknown policy '{}' (error or drop)", f.at("degenerate_triangles"), s);
-}
-
-fs::path resolveAsset(const fs::path& manifest, const std::string& relative,
-                      const std::string& where, const ManifestOptions& options) {
-  const fs::path folder = fs::weakly_canonical(fs::absolute(manifest).parent_path());
-  const fs::path path = fs::weakly_canonical(folder / relative);
-  if (!options.allowAssetsOutsideManifestFolder) {
-    auto [f, p] = std::mismatch(folder.begin(), folder.end(), path.begin(), path.end());
-    if (f != folder.end()) {
-      throw makeError("{}: '{}' resolves outside the manifest's folder {} (allow it with "
-                      "--allow-outside-assets)",
-                      where, relative, folder.string());
-    }
-  }
-  if (!fs::exists(path)) throw makeError("{}: file not found: {}", where, path.string());
-  return path;
 }
 
 int addMaterial(Scene& scene, const json* v, const std::string& where, const std::string& name) {
@@ -211,7 +206,7 @@ Mesh makeShape(JsonFields& f, const std::string& shape) {
 }
 
 void readObject(Scene& scene, const json& v, const std::string& where, std::size_t index,
-                const fs::path& file, const ManifestOptions& options) {
+                const fs::path& file, const SceneLoadOptions& options) {
   JsonFields f(v, where);
   const bool isShape = f.has("shape");
   const bool isGltf = f.has("gltf");
@@ -220,6 +215,7 @@ void readObject(Scene& scene, const json& v, const std::string& where, std::size
   Node node;
   node.name = f.string("name", isShape ? fmt::format("{}#{}", f.string("shape"), index)
                                        : fmt::format("gltf#{}", index));
+  limits::checkName(node.name, f.at("name"));
   node.track.rest = readTransform(f.value("transform"), f.at("transform"));
   node.track.referenceTime = scene.shutter.center;
   readMotion(f.value("motion"), f.at("motion"), node.track);
@@ -239,7 +235,15 @@ void readObject(Scene& scene, const json& v, const std::string& where, std::size
     gltf.degenerateTriangles = policy;
     gltf.animation = f.integer("animation", 0);
     gltf.animationStartSeconds = f.number("animation_start_seconds", 0.0);
-    const fs::path path = resolveAsset(file, f.string("gltf"), f.at("gltf"), options);
+    if (!(std::abs(gltf.animationStartSeconds) <= limits::kMaxSeconds)) {
+      throw makeError("{}: {} s is beyond |t| <= {} s", f.at("animation_start_seconds"),
+                      gltf.animationStartSeconds, limits::kMaxSeconds);
+    }
+    // The scene's folder is the manifest's: the glTF's own buffers and images stay inside it too.
+    gltf.assetFolder = fs::absolute(file).parent_path();
+    gltf.allowOutsideAssets = options.allowOutsideAssets;
+    const fs::path path =
+        confinedAsset(gltf.assetFolder, f.string("gltf"), f.at("gltf"), options);
     importGltf(scene, path, nodeIndex, gltf);
   }
   f.rejectUnknown();
@@ -253,13 +257,20 @@ void readCamera(Scene& scene, const json& v, const std::string& where) {
     throw makeError("{}: {} is out of range (0.1, 179)", f.at("fov_y_deg"), cam.fovYDegrees);
   }
   cam.nearPlane = positive(f, "near", 0.05);
-  cam.farPlane = positive(f, "far", 1000.0, 1e9);
+  if (cam.nearPlane < limits::kMinNear) {
+    throw makeError("{}: {} is below the smallest near plane {} m", f.at("near"), cam.nearPlane,
+                    limits::kMinNear);
+  }
+  cam.farPlane = positive(f, "far", 1000.0, limits::kMaxFar);
   if (!(cam.farPlane > cam.nearPlane)) {
     throw makeError("{}: far {} must be beyond near {}", f.at("far"), cam.farPlane, cam.nearPlane);
   }
   const dvec3 position = f.vector3("position");
   const dvec3 target = f.vector3("look_at");
   const dvec3 up = f.vector3("up", dvec3(0, 1, 0));
+  limits::checkTranslation(position, limits::kMaxWorldCoordinate, f.at("position"));
+  limits::checkTranslation(target, limits::kMaxWorldCoordinate, f.at("look_at"));
+  limits::checkTranslation(up, 1e6, f.at("up"));
   const dvec3 forward = target - position;
   if (glm::length(forward) < 1e-9 * (1.0 + glm::length(position))) {
     throw makeError("{}: look_at equals position", f.at("look_at"));
@@ -315,12 +326,12 @@ void readEffects(Scene& scene, const json& v, const std::string& where) {
 
 }  // namespace
 
-Scene parseManifest(const std::string& text, const fs::path& file, const ManifestOptions& options) {
+Scene parseManifest(const std::string& text, const fs::path& file, const SceneLoadOptions& options) {
   const std::string fname = file.string();
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for "1e400"
     throw makeError("{}: malformed JSON: {}", fname, e.what());
   }
   JsonFields top(doc, fname);
@@ -336,6 +347,7 @@ Scene parseManifest(const std::string& text, const fs::path& file, const Manifes
     }
   }
   scene.name = top.string("name", stem);
+  limits::checkName(scene.name, top.at("name"));
   scene.description = top.string("description", "");
 
   if (const json* r = top.value("resolution")) {
@@ -352,10 +364,9 @@ Scene parseManifest(const std::string& text, const fs::path& file, const Manifes
     scene.resolution = {static_cast<int>(w), static_cast<int>(h)};
   }
   scene.framesPerSecond = positive(top, "frames_per_second", 30.0, 1e4);
-  scene.background = vec3(top.vector3("background", dvec3(0.0)));
-  if (scene.background.x < 0 || scene.background.y < 0 || scene.background.z < 0) {
-    throw makeError("{}: negative color", top.at("background"));
-  }
+  const dvec3 background = top.vector3("background", dvec3(0.0));
+  limits::checkRadiance(background, top.at("background"));
+  scene.background = vec3(background);
   if (const json* s = top.value("shutter")) {
     JsonFields f(*s, top.at("shutter"));
     scene.shutter.center = f.number("center", 0.5);
@@ -363,8 +374,9 @@ Scene parseManifest(const std::string& text, const fs::path& file, const Manifes
     if (scene.shutter.exposure < 0.0 || scene.shutter.exposure > 1.0) {
       throw makeError("{}: {} frames is out of range [0, 1]", f.at("exposure"), scene.shutter.exposure);
     }
-    if (std::abs(scene.shutter.center) > 1e6) {
-      throw makeError("{}: {} is absurd", f.at("center"), scene.shutter.center);
+    if (!(std::abs(scene.shutter.center) <= limits::kMaxFrameTime)) {
+      throw makeError("{}: {} frames is beyond |t| <= {}", f.at("center"), scene.shutter.center,
+                      limits::kMaxFrameTime);
     }
     f.rejectUnknown();
   }
@@ -373,9 +385,13 @@ Scene parseManifest(const std::string& text, const fs::path& file, const Manifes
     scene.lighting.ambient = f.number("ambient", 1.0);
     scene.lighting.strength = f.number("strength", 0.0);
     const dvec3 d = f.vector3("to_light", dvec3(0, 1, 0));
-    if (scene.lighting.ambient < 0 || scene.lighting.strength < 0) {
-      throw makeError("{}: ambient and strength must be >= 0", top.at("lighting"));
+    for (const char* key : {"ambient", "strength"}) {
+      const double v = std::string(key) == "ambient" ? scene.lighting.ambient : scene.lighting.strength;
+      if (!(v >= 0.0 && v <= limits::kMaxRadiance)) {
+        throw makeError("{}: {} is outside [0, {}]", f.at(key), v, limits::kMaxRadiance);
+      }
     }
+    limits::checkTranslation(d, 1e6, f.at("to_light"));
     if (glm::length(d) < 1e-12) throw makeError("{}: zero direction", f.at("to_light"));
     scene.lighting.toLight = glm::normalize(d);
     f.rejectUnknown();
@@ -392,12 +408,16 @@ Scene parseManifest(const std::string& text, const fs::path& file, const Manifes
     readObject(scene, (*objects)[i], indexed(top.at("objects"), i), i, file, options);
   }
   top.rejectUnknown();
+  // Each field passed; now what they compose to, over the shutter.
+  limits::checkSceneMagnitudes(scene, fname);
   return scene;
 }
 
-Scene loadManifest(const fs::path& file, const ManifestOptions& options) {
+Scene loadManifest(const fs::path& file, const SceneLoadOptions& options) {
+  // Checked before opening: opening a FIFO blocks until something writes to it.
+  requireRegularFile(file, fmt::format("{}: cannot open scene manifest", file.string()));
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw makeError("{}: cannot open scene manifest (file not found?)", file.string());
+  if (!in) throw makeError("{}: cannot open scene manifest", file.string());
   std::stringstream text;
   text << in.rdbuf();
   return parseManifest(text.str(), file, options);

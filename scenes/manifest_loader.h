@@ -5,21 +5,19 @@
 
 #include <filesystem>
 
+#include "scenes/asset_path.h"
 #include "scenes/scene.h"
 
 namespace fxt {
 
-struct ManifestOptions {
-  // Asset paths resolve inside the manifest's folder; true lets them point anywhere.
-  bool allowAssetsOutsideManifestFolder = false;
-};
-
-// Throws fxt::Error naming the file and the field for every kind of bad input: missing file,
-// malformed JSON, a field of the wrong type or out of range, an unknown field or effect name.
-Scene loadManifest(const std::filesystem::path& file, const ManifestOptions& options = {});
+// Throws fxt::Error naming the file and the field for every kind of bad input: missing file or
+// not a regular file, malformed JSON, a field of the wrong type or out of range (scenes/
+// scene_limits.h, also for what the fields compose to), an unknown field or effect name, an
+// asset path outside the manifest's folder (unless options allow it).
+Scene loadManifest(const std::filesystem::path& file, const SceneLoadOptions& options = {});
 
 // The same, from JSON text; `file` names it in messages and anchors relative asset paths.
 Scene parseManifest(const std::string& text, const std::filesystem::path& file,
-                    const ManifestOptions& options = {});
+                    const SceneLoadOptions& options = {});
 
 }  // namespace fxt

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "scenes/scene_limits.h"
 
 namespace fxt {
 
@@ -31,6 +32,19 @@ std::size_t validateMesh(Mesh& mesh, const std::string& where, DegenerateTriangl
       const vec3 p = mesh.positions[i];
       throw makeError("{}: vertex {} has a non-finite position ({}, {}, {})", where, i, p.x, p.y,
                       p.z);
+    }
+    const vec3 a = glm::abs(mesh.positions[i]);
+    if (glm::max(a.x, glm::max(a.y, a.z)) > limits::kMaxObjectCoordinate) {
+      const vec3 p = mesh.positions[i];
+      throw makeError("{}: vertex {} at ({}, {}, {}) is beyond |x| <= {} (object space)", where, i,
+                      p.x, p.y, p.z, limits::kMaxObjectCoordinate);
+    }
+  }
+  // Texture lookups wrap uv into [0, 1): a NaN or infinity there would index outside the texels.
+  for (std::size_t i = 0; i < mesh.uvs.size(); ++i) {
+    if (!std::isfinite(mesh.uvs[i].x) || !std::isfinite(mesh.uvs[i].y)) {
+      throw makeError("{}: vertex {} has non-finite texture coordinates ({}, {})", where, i,
+                      mesh.uvs[i].x, mesh.uvs[i].y);
     }
   }
   if (!mesh.uvs.empty() && mesh.uvs.size() != mesh.positions.size()) {

@@ -47,12 +47,12 @@ std::vector<BuiltinScene> builtinScenes() {
   return scenes;
 }
 
-Scene loadScene(const std::string& nameOrPath) {
+Scene loadScene(const std::string& nameOrPath, const SceneLoadOptions& options) {
   const std::string ext = lower(fs::path(nameOrPath).extension().string());
-  if (ext == ".gltf" || ext == ".glb") return loadGltfScene(nameOrPath);
-  if (ext == ".json") return loadManifest(nameOrPath);
+  if (ext == ".gltf" || ext == ".glb") return loadGltfScene(nameOrPath, options);
+  if (ext == ".json") return loadManifest(nameOrPath, options);
   for (const auto& s : builtinScenes()) {
-    if (s.name == nameOrPath) return loadManifest(s.manifest);
+    if (s.name == nameOrPath) return loadManifest(s.manifest, options);
   }
   std::string names;
   for (const auto& s : builtinScenes()) names += (names.empty() ? "" : ", ") + s.name;

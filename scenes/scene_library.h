@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "scenes/asset_path.h"
 #include "scenes/scene.h"
 
 namespace fxt {
@@ -23,7 +24,8 @@ std::vector<BuiltinScene> builtinScenes();
 
 // "cornell-box" -> the built-in manifest; "x.scene.json" / "x.json" -> that manifest;
 // "x.gltf" / "x.glb" -> loadGltfScene. Throws fxt::Error listing the built-in names when
-// `nameOrPath` is neither a file nor a built-in scene.
-Scene loadScene(const std::string& nameOrPath);
+// `nameOrPath` is neither a file nor a built-in scene. `options` apply to the loaders (assets
+// outside the scene's folder).
+Scene loadScene(const std::string& nameOrPath, const SceneLoadOptions& options = {});
 
 }  // namespace fxt

@@ -122,7 +122,7 @@ TEST(Manifest, AssetsResolveInsideTheManifestFolderOnly) {
     (void)loadManifest(path);
     FAIL();
   } catch (const Error& e) {
-    EXPECT_THAT(e.what(), AllOf(HasSubstr("objects[0].gltf"), HasSubstr("outside the manifest")));
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("objects[0].gltf"), HasSubstr("outside the scene's folder")));
   }
 }
 

@@ -21,12 +21,15 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", global.verbose, "Debug logging");
   app.add_option("--device", global.device, "Vulkan device: index or part of its name (default: lavapipe)");
   app.add_option("--shaders", global.shaders, "Shader folder to compile (default: the source's shaders/)");
+  app.add_flag("--allow-outside-assets", global.allowOutsideAssets,
+               "Let a scene's asset paths (a manifest's glTF, a glTF's buffers and images) resolve "
+               "outside the scene's folder");
 
   fxt::app::VerbRun run;
   fxt::app::addScenesVerb(app, run);
-  fxt::app::addGBufferVerb(app, run);
+  fxt::app::addGBufferVerb(app, run, global);
   fxt::app::addShadeVerb(app, run, global);
-  fxt::app::addTruthVerb(app, run);
+  fxt::app::addTruthVerb(app, run, global);
   fxt::app::addSweepVerbs(app, run, global);
 
   try {

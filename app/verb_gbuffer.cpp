@@ -7,6 +7,7 @@
 #include "app/resolution_option.h"
 #include "app/verbs.h"
 #include "core/error.h"
+#include "core/file_name.h"
 #include "core/image_io.h"
 #include "groundtruth/gbuffer.h"
 #include "scenes/scene_library.h"
@@ -37,7 +38,7 @@ void writePreviews(const Image& g, const std::filesystem::path& stem) {
            stem.string() + ".normal.png");
 }
 
-int runGBuffer(const GBufferArgs& args) {
+int runGBuffer(const GBufferArgs& args, const GlobalOptions& global) {
   std::vector<std::string> names = args.scenes;
   if (args.all) {
     for (const auto& s : builtinScenes()) names.push_back(s.name);
@@ -46,12 +47,12 @@ int runGBuffer(const GBufferArgs& args) {
   EmbreeDevice device;
   const std::filesystem::path dir = args.output;
   for (const auto& name : names) {
-    Scene scene = loadScene(name);
+    Scene scene = loadScene(name, sceneLoadOptions(global));
     if (const auto r = resolutionFrom(args.resolution)) scene.resolution = *r;
     RayScene rays(scene, device);
     GBufferStats stats;
     Image g = renderGBuffer(rays, &stats);
-    const auto stem = dir / scene.name;
+    const auto stem = dir / safeFileStem(scene.name);  // a name is never a path
     writeExr(g, stem.string() + ".gbuffer.exr");
     if (args.png) writePreviews(g, stem);
     fmt::print("{:<14} {}x{}  {} rays in {:.3f} s ({:.2f} Mrays/s), BVH {:.3f} s -> {}\n",
@@ -64,7 +65,7 @@ int runGBuffer(const GBufferArgs& args) {
 
 }  // namespace
 
-void addGBufferVerb(CLI::App& app, VerbRun& run) {
+void addGBufferVerb(CLI::App& app, VerbRun& run, const GlobalOptions& global) {
   auto args = std::make_shared<GBufferArgs>();
   auto* cmd = app.add_subcommand(
       "gbuffer",
@@ -77,7 +78,7 @@ void addGBufferVerb(CLI::App& app, VerbRun& run) {
   cmd->add_option("--resolution", args->resolution, "Override the scene's WIDTH HEIGHT")
       ->expected(2);
   cmd->add_flag("--png", args->png, "Also write color and normal previews as PNG");
-  cmd->callback([&run, args] { run = [args] { return runGBuffer(*args); }; });
+  cmd->callback([&run, &global, args] { run = [&global, args] { return runGBuffer(*args, global); }; });
 }
 
 }  // namespace fxt::app

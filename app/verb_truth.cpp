@@ -8,6 +8,7 @@
 #include "app/resolution_option.h"
 #include "app/verbs.h"
 #include "core/error.h"
+#include "core/file_name.h"
 #include "core/image_io.h"
 #include "groundtruth/ao_truth.h"
 #include "scenes/scene_library.h"
@@ -51,7 +52,8 @@ void report(const Scene& scene, const char* what, const AoSettings& settings, co
       stderrSum += se[i];
       samplesSum += ns[i];
     }
-    const auto stem = dir / fmt::format("{}.{}.r{}", scene.name, what, settings.radii[j]);
+    const auto stem =
+        dir / fmt::format("{}.{}.r{}", safeFileStem(scene.name), what, settings.radii[j]);
     writeExr(image, stem.string() + ".exr");
     if (png) writePng(image, {aochannel::kVisibility}, stem.string() + ".png");
     const double denom = static_cast<double>(std::max<std::size_t>(n, 1));
@@ -69,8 +71,8 @@ void report(const Scene& scene, const char* what, const AoSettings& settings, co
   }
 }
 
-int runTruthAo(const TruthAoArgs& a) {
-  Scene scene = loadScene(a.scene);
+int runTruthAo(const TruthAoArgs& a, const GlobalOptions& global) {
+  Scene scene = loadScene(a.scene, sceneLoadOptions(global));
   if (const auto r = resolutionFrom(a.resolution)) scene.resolution = *r;
   AoSettings settings;
   settings.radii = a.radii.empty() ? scene.effects.aoRadii : a.radii;
@@ -100,10 +102,10 @@ int runTruthAo(const TruthAoArgs& a) {
 
 }  // namespace
 
-void addTruthVerb(CLI::App& app, VerbRun& run) {
+void addTruthVerb(CLI::App& app, VerbRun& run, const GlobalOptions& global) {
   auto* truth = app.add_subcommand("truth", "Compute ground truth: ray-traced references");
   truth->require_subcommand(1);
-  addTruthMbCommand(*truth, run);
+  addTruthMbCommand(*truth, run, global);
   auto a = std::make_shared<TruthAoArgs>();
   auto* ao = truth->add_subcommand(
       "ao", "Hemisphere AO visibility V_r at the G-buffer's hit points, with per-pixel standard error");
@@ -125,7 +127,7 @@ void addTruthVerb(CLI::App& app, VerbRun& run) {
   ao->add_option("--cache", a->cache, "Ground-truth cache folder")->capture_default_str();
   ao->add_flag("--no-cache", a->noCache, "Neither read nor write the cache");
   ao->add_flag("--png", a->png, "Also write V as PNG");
-  ao->callback([&run, a] { run = [a] { return runTruthAo(*a); }; });
+  ao->callback([&run, &global, a] { run = [&global, a] { return runTruthAo(*a, global); }; });
 }
 
 }  // namespace fxt::app

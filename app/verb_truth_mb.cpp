@@ -10,6 +10,7 @@
 #include "app/resolution_option.h"
 #include "app/verbs.h"
 #include "core/error.h"
+#include "core/file_name.h"
 #include "core/image_io.h"
 #include "groundtruth/mb_truth.h"
 #include "scenes/scene_library.h"
@@ -51,7 +52,7 @@ Image sharpInputs(const Image& gbufferImage) {
 }
 
 void report(const Scene& scene, const MbTruth& truth, const std::filesystem::path& dir, bool png) {
-  const auto stem = (dir / scene.name).string();
+  const auto stem = (dir / safeFileStem(scene.name)).string();  // a name is never a path
   writeExr(truth.blurred, stem + ".mb.exr");
   writeExr(sharpInputs(truth.sharp), stem + ".sharp.exr");
   if (png) {
@@ -89,7 +90,7 @@ void report(const Scene& scene, const MbTruth& truth, const std::filesystem::pat
              scene.name, truth.sharpStats.rays, truth.sharpStats.seconds, stem);
 }
 
-int runTruthMb(const TruthMbArgs& a) {
+int runTruthMb(const TruthMbArgs& a, const GlobalOptions& global) {
   MbSettings settings;
   settings.exposure = a.exposure;
   settings.targetStderr = a.targetStderr;
@@ -99,7 +100,7 @@ int runTruthMb(const TruthMbArgs& a) {
   settings.sampler = parseAoSampler(a.sampler);
   settings.seed = a.seed;
   settings.validate();
-  Scene loaded = loadScene(a.scene);
+  Scene loaded = loadScene(a.scene, sceneLoadOptions(global));
   if (const auto r = resolutionFrom(a.resolution)) loaded.resolution = *r;
   // The RayScene's time steps and the sharp frame's velocity follow this shutter.
   const Scene scene = withMbShutter(std::move(loaded), settings);
@@ -117,7 +118,7 @@ int runTruthMb(const TruthMbArgs& a) {
 
 }  // namespace
 
-void addTruthMbCommand(CLI::App& truth, VerbRun& run) {
+void addTruthMbCommand(CLI::App& truth, VerbRun& run, const GlobalOptions& global) {
   auto a = std::make_shared<TruthMbArgs>();
   auto* mb = truth.add_subcommand(
       "mb", "Motion blur: the shaded color averaged over the open shutter at each pixel center, "
@@ -140,7 +141,7 @@ void addTruthMbCommand(CLI::App& truth, VerbRun& run) {
   mb->add_option("--cache", a->cache, "Ground-truth cache folder")->capture_default_str();
   mb->add_flag("--no-cache", a->noCache, "Neither read nor write the cache");
   mb->add_flag("--png", a->png, "Also write the blurred and the sharp color as PNG");
-  mb->callback([&run, a] { run = [a] { return runTruthMb(*a); }; });
+  mb->callback([&run, &global, a] { run = [&global, a] { return runTruthMb(*a, global); }; });
 }
 
 }  // namespace fxt::app

@@ -6,6 +6,8 @@
 
 #include <functional>
 
+#include "scenes/asset_path.h"
+
 namespace fxt::app {
 
 using VerbRun = std::function<int()>;
@@ -17,16 +19,22 @@ struct GlobalOptions {
   bool verbose = false;
   std::string device;   // Vulkan device for the shaders: "" (lavapipe), an index, or part of a name
   std::string shaders;  // shader folder to compile from; "" : the source tree's shaders/
+  bool allowOutsideAssets = false;  // scene assets may resolve outside the scene's folder
 };
 
+// What the loaders need from the global options.
+inline SceneLoadOptions sceneLoadOptions(const GlobalOptions& global) {
+  return {global.allowOutsideAssets};
+}
+
 void addScenesVerb(CLI::App& app, VerbRun& run);
-void addGBufferVerb(CLI::App& app, VerbRun& run);
+void addGBufferVerb(CLI::App& app, VerbRun& run, const GlobalOptions& global);
 void addShadeVerb(CLI::App& app, VerbRun& run, const GlobalOptions& global);
 // `shade ao`, registered by addShadeVerb on its `shade` subcommand (app/verb_shade_ao.cpp).
 void addShadeAoCommand(CLI::App& shade, VerbRun& run, const GlobalOptions& global);
-void addTruthVerb(CLI::App& app, VerbRun& run);
+void addTruthVerb(CLI::App& app, VerbRun& run, const GlobalOptions& global);
 void addSweepVerbs(CLI::App& app, VerbRun& run, const GlobalOptions& global);
 // `truth mb`, registered by addTruthVerb on its `truth` subcommand.
-void addTruthMbCommand(CLI::App& truth, VerbRun& run);
+void addTruthMbCommand(CLI::App& truth, VerbRun& run, const GlobalOptions& global);
 
 }  // namespace fxt::app

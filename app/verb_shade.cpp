@@ -71,7 +71,7 @@ MotionBlurSettings settingsFrom(const ShadeMbArgs& a) {
 }
 
 // A *.exr is read as a G-buffer; anything else is a scene to render.
-Image gbufferOf(const ShadeMbArgs& a, std::string& name) {
+Image gbufferOf(const ShadeMbArgs& a, const GlobalOptions& global, std::string& name) {
   if (std::filesystem::path(a.scene).extension() == ".exr") {
     if (!a.resolution.empty()) {
       throw makeError("--resolution: not with a G-buffer file ({})", a.scene);
@@ -79,7 +79,7 @@ Image gbufferOf(const ShadeMbArgs& a, std::string& name) {
     name = std::filesystem::path(a.scene).stem().stem().string();
     return readExr(a.scene);
   }
-  Scene scene = loadScene(a.scene);
+  Scene scene = loadScene(a.scene, sceneLoadOptions(global));
   if (const auto r = resolutionFrom(a.resolution)) scene.resolution = *r;
   name = scene.name;
   EmbreeDevice device;
@@ -90,7 +90,7 @@ Image gbufferOf(const ShadeMbArgs& a, std::string& name) {
 int runShadeMb(const ShadeMbArgs& a, const GlobalOptions& global) {
   const MotionBlurSettings settings = settingsFrom(a);
   std::string name;
-  const Image gbuffer = gbufferOf(a, name);
+  const Image gbuffer = gbufferOf(a, global, name);
   const MotionBlurInputs inputs = motionBlurInputs(gbuffer);
 
   vk::VulkanOptions options;

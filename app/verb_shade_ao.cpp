@@ -84,7 +84,7 @@ AoEffectSettings settingsFrom(const ShadeAoArgs& a) {
 }
 
 // The scene's G-buffer at the requested size, with the camera the AO reconstructs positions by.
-AoEffectInputs inputsOf(const ShadeAoArgs& a, std::string& name) {
+AoEffectInputs inputsOf(const ShadeAoArgs& a, const GlobalOptions& global, std::string& name) {
   if (std::filesystem::path(a.scene).extension() == ".exr") {
     // A G-buffer file holds world-space normals but not the camera's orientation, which the AO
     // needs to bring them into camera space.
@@ -92,7 +92,7 @@ AoEffectInputs inputsOf(const ShadeAoArgs& a, std::string& name) {
                     "glTF): a G-buffer file does not record the camera's orientation",
                     a.scene);
   }
-  Scene scene = loadScene(a.scene);
+  Scene scene = loadScene(a.scene, sceneLoadOptions(global));
   if (const auto r = resolutionFrom(a.resolution)) scene.resolution = *r;
   name = scene.name;
   if (!scene.effects.ambientOcclusion) {
@@ -109,7 +109,7 @@ AoEffectInputs inputsOf(const ShadeAoArgs& a, std::string& name) {
 int runShadeAo(const ShadeAoArgs& a, const GlobalOptions& global) {
   const AoEffectSettings settings = settingsFrom(a);
   std::string name;
-  const AoEffectInputs inputs = inputsOf(a, name);
+  const AoEffectInputs inputs = inputsOf(a, global, name);
 
   vk::VulkanOptions options;
   options.device = global.device;

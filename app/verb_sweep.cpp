@@ -31,6 +31,7 @@ int runSweepVerb(const SweepArgs& a, const GlobalOptions& global) {
   options.device = global.device;
   options.shaders = global.shaders;
   options.images = !a.noImages;
+  options.scenes = sceneLoadOptions(global);
   if (a.dryRun) {
     fmt::print("plan of '{}' (cache {}):\n", spec.name, options.cache.string());
     for (const auto& step : planSweep(spec, options)) {

@@ -38,8 +38,8 @@ namespace {
 // Bumped whenever the comparison (masks, metrics, columns) changes what a stored row says.
 constexpr const char* kRowVersion = "rows-2";
 
-Scene prepareScene(const std::string& name, const SweepSpec& spec) {
-  Scene scene = loadScene(name);
+Scene prepareScene(const std::string& name, const SweepSpec& spec, const RunOptions& options) {
+  Scene scene = loadScene(name, options.scenes);
   if (spec.resolution) scene.resolution = *spec.resolution;
   return withMbShutter(std::move(scene), spec.mbTruth);
 }
@@ -391,7 +391,7 @@ void runAo(Session& session, const Scene& scene, const RayScene& rays, const Ima
 
 void runScene(Session& session, const std::string& name, SweepOutcome& outcome) {
   const SweepSpec& spec = session.spec;
-  const Scene scene = prepareScene(name, spec);
+  const Scene scene = prepareScene(name, spec, session.options);
   const bool ao = runsAo(scene, spec);
   const bool mb = runsMotionBlur(scene, spec);
   if (!ao && !mb) {
@@ -478,7 +478,7 @@ std::vector<PlanStep> planSweep(const SweepSpec& spec, const RunOptions& options
   const GroundTruthCache& cache = session.cache;
   std::vector<PlanStep> steps;
   for (const auto& name : spec.scenes) {
-    const Scene scene = prepareScene(name, spec);
+    const Scene scene = prepareScene(name, spec, options);
     const bool ao = runsAo(scene, spec);
     const bool mb = runsMotionBlur(scene, spec);
     if (!ao && !mb) {

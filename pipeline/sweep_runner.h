@@ -9,6 +9,7 @@
 
 #include "pipeline/result_table.h"
 #include "pipeline/sweep_spec.h"
+#include "scenes/asset_path.h"
 
 namespace fxt {
 
@@ -18,6 +19,7 @@ struct RunOptions {
   std::string device;                          // Vulkan device ("" = lavapipe)
   std::filesystem::path shaders;               // shader folder ("" = the built-in one)
   bool images = true;                          // shader outputs and error maps as EXR
+  SceneLoadOptions scenes;                     // --allow-outside-assets
 };
 
 struct PlanStep {

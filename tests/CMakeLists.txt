@@ -61,3 +61,12 @@ fxtruth_test(metrics_tests
 target_compile_definitions(metrics_tests PRIVATE
   FXTRUTH_FLIP_PYTHON="${FXTRUTH_FLIP_PYTHON}"
   FXTRUTH_FLIP_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/metrics/run_flip_evaluator.py")
+
+# hardening: untrusted scene input. The bad-input corpus (tests/bad_inputs/) and a sample of the
+# manifest fuzzer run the real binary; the fuzzer's mutants also run in-process.
+fxtruth_test(hardening_tests
+  SOURCES hardening/bad_input_corpus_test.cpp hardening/manifest_fuzz_test.cpp
+          hardening/gltf_fuzz_test.cpp hardening/file_name_test.cpp
+  LIBS fxtruth::groundtruth fxtruth::scenes nlohmann_json::nlohmann_json GTest::gmock)
+target_compile_definitions(hardening_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
+add_dependencies(hardening_tests fxtruth)

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/timer.h"
+#include "scenes/scene_limits.h"
 
 namespace fxt {
 
@@ -64,6 +65,9 @@ void bounds(const Mesh& mesh, dvec3& lo, dvec3& hi) {
 }  // namespace
 
 RayScene::RayScene(const Scene& scene, EmbreeDevice& device) : scene_(scene), device_(device) {
+  // The last line before float32 Embree: the loaders checked this, but a scene made in code or a
+  // shutter changed after loading (truth mb --exposure) has not been.
+  limits::checkSceneMagnitudes(scene, fmt::format("scene '{}'", scene.name));
   Stopwatch watch;
   static_assert(sizeof(vec3) == 3 * sizeof(float) && sizeof(uvec3) == 3 * sizeof(unsigned));
   for (const auto& mesh : scene.meshes) {

@@ -337,7 +337,7 @@ Scene parseManifest(const std::string& text, const fs::path& file, const SceneLo
   JsonFields top(doc, fname);
   Scene scene;
   scene.source = file;
-  if (fs::exists(file)) scene.assetFiles.push_back(fs::absolute(file));
+  if (std::error_code ec; fs::is_regular_file(file, ec)) scene.assetFiles.push_back(fs::absolute(file));
   std::string stem = file.filename().string();
   for (const char* suffix : {".scene.json", ".json"}) {
     const std::string s = suffix;

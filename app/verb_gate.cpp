@@ -43,6 +43,7 @@ RunOptions runOptionsOf(const GateArgs& a, const GlobalOptions& global) {
   o.images = false;
   o.commandLine = global.commandLine;
   o.filter = parsePlanFilter(a.filter);
+  o.scenes = sceneLoadOptions(global);
   return o;
 }
 

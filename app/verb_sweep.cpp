@@ -35,6 +35,7 @@ int runSweepVerb(const SweepArgs& a, const GlobalOptions& global) {
   options.images = !a.noImages;
   options.commandLine = global.commandLine;
   options.filter = parsePlanFilter(a.filter);
+  options.scenes = sceneLoadOptions(global);
   if (a.dryRun) {
     fmt::print("plan of '{}' (cache {}):\n", spec.name, options.cache.string());
     const auto steps = planSweep(spec, options);

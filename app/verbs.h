@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "scenes/asset_path.h"
+
 namespace fxt::app {
 
 using VerbRun = std::function<int()>;
@@ -20,18 +22,24 @@ struct GlobalOptions {
   std::string device;   // Vulkan device for the shaders: "" (lavapipe), an index, or part of a name
   std::string shaders;  // shader folder to compile from; "" : the source tree's shaders/
   std::vector<std::string> commandLine;  // argv, recorded with results
+  bool allowOutsideAssets = false;  // scene assets may resolve outside the scene's folder
 };
 
+// What the loaders need from the global options.
+inline SceneLoadOptions sceneLoadOptions(const GlobalOptions& global) {
+  return {global.allowOutsideAssets};
+}
+
 void addScenesVerb(CLI::App& app, VerbRun& run);
-void addGBufferVerb(CLI::App& app, VerbRun& run);
+void addGBufferVerb(CLI::App& app, VerbRun& run, const GlobalOptions& global);
 void addShadeVerb(CLI::App& app, VerbRun& run, const GlobalOptions& global);
 // `shade ao`, registered by addShadeVerb on its `shade` subcommand (app/verb_shade_ao.cpp).
 void addShadeAoCommand(CLI::App& shade, VerbRun& run, const GlobalOptions& global);
-void addTruthVerb(CLI::App& app, VerbRun& run);
+void addTruthVerb(CLI::App& app, VerbRun& run, const GlobalOptions& global);
 void addSweepVerbs(CLI::App& app, VerbRun& run, const GlobalOptions& global);
 // `gate` and `baseline create|update|approve` (app/verb_gate.cpp).
 void addGateVerbs(CLI::App& app, VerbRun& run, const GlobalOptions& global);
 // `truth mb`, registered by addTruthVerb on its `truth` subcommand.
-void addTruthMbCommand(CLI::App& truth, VerbRun& run);
+void addTruthMbCommand(CLI::App& truth, VerbRun& run, const GlobalOptions& global);
 
 }  // namespace fxt::app

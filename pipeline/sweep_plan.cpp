@@ -44,10 +44,10 @@ void assignIds(std::vector<PlannedScene>& scenes) {
   }
 }
 
-PlannedScene planScene(const std::string& source, const SweepSpec& spec) {
+PlannedScene planScene(const std::string& source, const SweepSpec& spec, const SceneLoadOptions& options) {
   PlannedScene p;
   p.source = source;
-  p.scene = loadScene(source);
+  p.scene = loadScene(source, options);
   if (spec.resolution) p.scene.resolution = *spec.resolution;
   // Every motion-blur budget shares the exposure (sweep_spec.cpp): the first one's shutter.
   p.scene = withMbShutter(std::move(p.scene), spec.mbTruths.front());
@@ -150,13 +150,13 @@ void planMotionBlur(SweepPlan& plan, std::size_t sceneIndex, const SweepSpec& sp
 
 }  // namespace
 
-SweepPlan buildPlan(const SweepSpec& spec, const Versions& versions) {
+SweepPlan buildPlan(const SweepSpec& spec, const Versions& versions, const SceneLoadOptions& sceneOptions) {
   FXT_CHECK(!spec.aoTruths.empty() && !spec.mbTruths.empty());
   SweepPlan plan;
   plan.timingRepeats = spec.timingRepeats;
   plan.aoBudgets = spec.aoTruths.size();
   plan.mbBudgets = spec.mbTruths.size();
-  for (const auto& source : spec.scenes) plan.scenes.push_back(planScene(source, spec));
+  for (const auto& source : spec.scenes) plan.scenes.push_back(planScene(source, spec, sceneOptions));
   assignIds(plan.scenes);
   for (std::size_t i = 0; i < plan.scenes.size(); ++i) {
     if (plan.scenes[i].ao) planAo(plan, i, spec, versions);

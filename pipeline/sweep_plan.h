@@ -16,6 +16,7 @@
 #include "pipeline/row_store.h"
 #include "pipeline/sweep_spec.h"
 #include "pipeline/versions.h"
+#include "scenes/asset_path.h"
 #include "scenes/scene.h"
 
 namespace fxt {
@@ -72,7 +73,7 @@ struct SweepPlan {
 };
 
 // Loads every scene (nothing is traced). Throws fxt::Error for bad settings.
-SweepPlan buildPlan(const SweepSpec& spec, const Versions& versions);
+SweepPlan buildPlan(const SweepSpec& spec, const Versions& versions, const SceneLoadOptions& sceneOptions = {});
 
 // Keeps the rows the filter matches; truths no row needs are not computed (truthHasRows), and
 // scenes left without rows are skipped.

@@ -196,7 +196,7 @@ class PlanRunner {
 
 std::vector<PlanStep> planSweep(const SweepSpec& spec, const RunOptions& options) {
   SweepSession session(options);  // the row keys name the device and the shaders' hash
-  SweepPlan plan = buildPlan(spec, session.versions);
+  SweepPlan plan = buildPlan(spec, session.versions, options.scenes);
   applyFilter(plan, options.filter);
   return describePlan(plan, session.cache, session.rows);
 }
@@ -205,7 +205,7 @@ SweepOutcome runSweep(const SweepSpec& spec, const RunOptions& options, const Ro
   const auto started = std::chrono::system_clock::now();
   Stopwatch total;
   SweepSession session(options);
-  SweepPlan plan = buildPlan(spec, session.versions);
+  SweepPlan plan = buildPlan(spec, session.versions, options.scenes);
   applyFilter(plan, options.filter);
   if (plan.rows.empty()) {
     throw makeError("sweep '{}': the plan has no rows: no scene asks for an effect the spec has "

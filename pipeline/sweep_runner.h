@@ -14,6 +14,7 @@
 #include "pipeline/sweep_plan.h"
 #include "pipeline/sweep_session.h"
 #include "pipeline/sweep_spec.h"
+#include "scenes/asset_path.h"
 
 namespace fxt {
 

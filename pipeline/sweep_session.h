@@ -14,6 +14,7 @@
 #include "pipeline/plan_filter.h"
 #include "pipeline/row_store.h"
 #include "pipeline/versions.h"
+#include "scenes/asset_path.h"
 
 namespace fxt {
 
@@ -25,6 +26,7 @@ struct RunOptions {
   bool images = true;                         // shader outputs and error maps as EXR
   std::vector<std::string> commandLine;       // recorded in run.json
   PlanFilter filter;                          // which rows of the plan run
+  SceneLoadOptions scenes;                    // --allow-outside-assets
 };
 
 struct SweepSession {

@@ -1,5 +1,6 @@
 # core: the shared vocabulary (images and their files, errors, progress, timing, math types).
 add_library(fxtruth_core
+  atomic_file.cpp
   error.cpp
   image.cpp
   image_io.cpp

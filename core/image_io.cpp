@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <system_error>
-#include <unistd.h>
+#include <span>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 
 namespace fxt {
@@ -19,40 +19,34 @@ namespace {
 // Our metadata keys live under this prefix in the EXR header, apart from OIIO's own attributes.
 constexpr const char* kMetaPrefix = "fxtruth.";
 
-fs::path temporarySibling(const fs::path& path) {
-  // The pid keeps two processes writing the same entry from sharing a temporary file.
-  return path.parent_path() /
-         (path.filename().string() + ".tmp" + std::to_string(::getpid()) + path.extension().string());
-}
+// Rows per strip when converting between Image's planes and OIIO's interleaved scanlines:
+// a strip costs width * 64 * channels floats instead of a second copy of the whole image.
+constexpr int kStripRows = 64;
 
-void commitTemporary(const fs::path& tmp, const fs::path& path) {
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw makeError("{}: cannot move the finished file into place: {}", path.string(),
-                    ec.message());
-  }
-}
-
-void writeWithOiio(const fs::path& path, const OIIO::ImageSpec& spec, const void* pixels) {
-  if (!path.parent_path().empty()) {
-    std::error_code ec;
-    fs::create_directories(path.parent_path(), ec);
-    if (ec) throw makeError("{}: cannot create folder: {}", path.string(), ec.message());
-  }
-  const fs::path tmp = temporarySibling(path);
+// `fill(y0, y1, strip)` interleaves rows [y0, y1) into `strip`. The file appears whole or not
+// at all (AtomicFileWrite); any failure names the file and leaves nothing behind.
+template <typename Fill>
+void writeWithOiio(const fs::path& path, const OIIO::ImageSpec& spec, std::size_t bytesPerValue, Fill&& fill) {
+  AtomicFileWrite file(path);
+  // The writer is chosen by the target's extension; it writes to the temporary name.
   auto out = OIIO::ImageOutput::create(path.string());
   if (!out) throw makeError("{}: no image writer: {}", path.string(), OIIO::geterror());
-  if (!out->open(tmp.string(), spec)) {
+  if (!out->open(file.tempPath().string(), spec)) {
     throw makeError("{}: cannot open for writing: {}", path.string(), out->geterror());
   }
-  if (!out->write_image(spec.format, pixels) || !out->close()) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw makeError("{}: write failed: {}", path.string(), out->geterror());
+  const std::size_t rowValues = static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.nchannels);
+  std::vector<unsigned char> strip(rowValues * static_cast<std::size_t>(std::min(kStripRows, spec.height)) * bytesPerValue);
+  for (int y0 = 0; y0 < spec.height; y0 += kStripRows) {
+    const int y1 = std::min(spec.height, y0 + kStripRows);
+    fill(y0, y1, strip.data());
+    if (!out->write_scanlines(y0, y1, 0, spec.format, strip.data())) {
+      const std::string why = out->geterror();
+      (void)out->close();
+      throw makeError("{}: write failed: {}", path.string(), why);
+    }
   }
-  commitTemporary(tmp, path);
+  if (!out->close()) throw makeError("{}: write failed: {}", path.string(), out->geterror());
+  file.commit();
 }
 
 }  // namespace
@@ -68,12 +62,17 @@ void writeExr(const Image& image, const fs::path& path) {
   for (const auto& [key, value] : image.metadata()) spec.attribute(kMetaPrefix + key, value);
 
   // OIIO wants interleaved pixels; Image is planar.
-  std::vector<float> interleaved(image.pixelCount() * names.size());
-  for (int c = 0; c < nc; ++c) {
-    auto plane = image.channel(names[static_cast<std::size_t>(c)]);
-    for (std::size_t i = 0; i < plane.size(); ++i) interleaved[i * names.size() + c] = plane[i];
-  }
-  writeWithOiio(path, spec, interleaved.data());
+  std::vector<std::span<const float>> planes;
+  for (const auto& name : names) planes.push_back(image.channel(name));
+  const std::size_t width = static_cast<std::size_t>(image.width());
+  writeWithOiio(path, spec, sizeof(float), [&](int y0, int y1, void* strip) {
+    auto* out = static_cast<float*>(strip);
+    const std::size_t first = static_cast<std::size_t>(y0) * width;
+    const std::size_t count = static_cast<std::size_t>(y1 - y0) * width;
+    for (std::size_t c = 0; c < planes.size(); ++c) {
+      for (std::size_t i = 0; i < count; ++i) out[i * planes.size() + c] = planes[c][first + i];
+    }
+  });
 }
 
 Image readExr(const fs::path& path) {
@@ -83,14 +82,21 @@ Image readExr(const fs::path& path) {
   const OIIO::ImageSpec& spec = in->spec();
   Image image(spec.width, spec.height);
   const auto nc = static_cast<std::size_t>(spec.nchannels);
-  std::vector<float> interleaved(image.pixelCount() * nc);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, interleaved.data())) {
-    throw makeError("{}: cannot read pixels (truncated or corrupt?): {}", path.string(),
-                    in->geterror());
-  }
-  for (std::size_t c = 0; c < nc; ++c) {
-    auto plane = image.addChannel(spec.channelnames[c]);
-    for (std::size_t i = 0; i < plane.size(); ++i) plane[i] = interleaved[i * nc + c];
+  std::vector<std::span<float>> planes;
+  for (std::size_t c = 0; c < nc; ++c) planes.push_back(image.addChannel(spec.channelnames[c]));
+  const std::size_t width = static_cast<std::size_t>(spec.width);
+  std::vector<float> strip(width * nc * static_cast<std::size_t>(std::min(kStripRows, spec.height)));
+  for (int y0 = 0; y0 < spec.height; y0 += kStripRows) {
+    const int y1 = std::min(spec.height, y0 + kStripRows);
+    if (!in->read_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT,
+                            strip.data())) {
+      throw makeError("{}: cannot read pixels (truncated or corrupt?): {}", path.string(), in->geterror());
+    }
+    const std::size_t first = static_cast<std::size_t>(y0) * width;
+    const std::size_t count = static_cast<std::size_t>(y1 - y0) * width;
+    for (std::size_t c = 0; c < nc; ++c) {
+      for (std::size_t i = 0; i < count; ++i) planes[c][first + i] = strip[i * nc + c];
+    }
   }
   const std::string prefix = kMetaPrefix;
   for (const auto& attr : spec.extra_attribs) {
@@ -120,8 +126,7 @@ void writePng(const Image& image, const std::vector<std::string>& channels, cons
   }
   std::vector<std::span<const float>> planes;
   for (const auto& name : channels) planes.push_back(image.channel(name));
-  std::vector<std::uint8_t> rgb(image.pixelCount() * 3);
-  for (std::size_t i = 0; i < image.pixelCount(); ++i) {
+  auto encode = [&](std::size_t i, std::uint8_t* rgb) {
     bool bad = false;
     float v[3];
     for (int c = 0; c < 3; ++c) {
@@ -134,13 +139,18 @@ void writePng(const Image& image, const std::vector<std::string>& channels, cons
     for (int c = 0; c < 3; ++c) {
       const float magenta[3] = {1.0f, 0.0f, 1.0f};
       float s = bad ? magenta[c] : linearToSrgb(v[c]);
-      rgb[i * 3 + static_cast<std::size_t>(c)] =
-          static_cast<std::uint8_t>(std::lround(std::clamp(s, 0.0f, 1.0f) * 255.0f));
+      rgb[c] = static_cast<std::uint8_t>(std::lround(std::clamp(s, 0.0f, 1.0f) * 255.0f));
     }
-  }
+  };
   OIIO::ImageSpec spec(image.width(), image.height(), 3, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", "sRGB");
-  writeWithOiio(path, spec, rgb.data());
+  const std::size_t width = static_cast<std::size_t>(image.width());
+  writeWithOiio(path, spec, 1, [&](int y0, int y1, void* strip) {
+    auto* out = static_cast<std::uint8_t*>(strip);
+    const std::size_t first = static_cast<std::size_t>(y0) * width;
+    const std::size_t count = static_cast<std::size_t>(y1 - y0) * width;
+    for (std::size_t i = 0; i < count; ++i) encode(first + i, out + i * 3);
+  });
 }
 
 }  // namespace fxt

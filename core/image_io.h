@@ -11,7 +11,9 @@
 namespace fxt {
 
 // Writes every channel of `image` as 32-bit float, and its metadata as string attributes.
-// Writes to a temporary file beside `path` and renames it, so a crash never leaves half a file.
+// Atomic (core/atomic_file.h): a uniquely named temporary beside `path`, fsynced and renamed,
+// so a crash or a full disk never leaves half a file, and concurrent writers never collide.
+// Throws fxt::Error naming the file (and OpenImageIO's reason) on any failure.
 void writeExr(const Image& image, const std::filesystem::path& path);
 
 // Reads all channels and the string attributes. Throws fxt::Error naming the file on failure
@@ -23,8 +25,8 @@ struct PngToneMap {
   bool clampToUnit = true;  // true: clamp to [0, 1]; false: Reinhard x / (1 + x)
 };
 
-// Writes three channels (or one, repeated) as 8-bit sRGB PNG. Non-finite values become
-// magenta so they cannot hide.
+// Writes three channels (or one, repeated) as 8-bit sRGB PNG, atomically like writeExr.
+// Non-finite values become magenta so they cannot hide.
 void writePng(const Image& image, const std::vector<std::string>& channels,
               const std::filesystem::path& path, const PngToneMap& toneMap = {});
 

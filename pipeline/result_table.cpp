@@ -8,6 +8,7 @@
 #include <fstream>
 #include <set>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 
 namespace fxt {
@@ -83,14 +84,7 @@ std::string csvQuote(const std::string& s) {
 }
 
 void writeAtomically(const fs::path& path, const std::string& text) {
-  if (!path.parent_path().empty()) fs::create_directories(path.parent_path());
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out) throw makeError("{}: cannot write", path.string());
-  }
-  fs::rename(tmp, path);
+  writeFileAtomically(path, text);
 }
 
 }  // namespace

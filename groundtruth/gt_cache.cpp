@@ -3,6 +3,8 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cctype>
+#include <new>
 
 #include "core/content_hash.h"
 #include "core/error.h"
@@ -19,13 +21,15 @@ GroundTruthCache::GroundTruthCache(fs::path folder) : folder_(std::move(folder))
 }
 
 fs::path GroundTruthCache::pathFor(const std::string& key) const {
+  // Keys come from ContentHash; anything else could name a path outside the cache.
+  FXT_CHECK_MSG(key.size() >= 2 && std::all_of(key.begin(), key.end(),
+                                               [](char c) { return std::isalnum(static_cast<unsigned char>(c)); }),
+                "'{}' is not a cache key", key);
   // Two-character fan-out keeps folders small when a sweep writes thousands of entries.
   return folder_ / key.substr(0, 2) / (key + ".exr");
 }
 
-bool GroundTruthCache::contains(const std::string& key) const { return fs::exists(pathFor(key)); }
-
-std::string GroundTruthCache::pixelChecksum(const Image& image) {
+std::string GroundTruthCache::entryChecksum(const Image& image) {
   ContentHash h;
   h.value(image.width()).value(image.height());
   // Sorted: EXR files store channels in their own order.
@@ -36,39 +40,67 @@ std::string GroundTruthCache::pixelChecksum(const Image& image) {
     auto plane = image.channel(name);
     h.bytes(plane.data(), plane.size_bytes());
   }
+  // The header too (key, format, what the truth was made with), in key order.
+  for (const auto& [name, value] : image.metadata()) {
+    if (name != kChecksumField) h.text(name).text(value);
+  }
   return h.hex();
 }
 
-std::optional<Image> GroundTruthCache::load(const std::string& key) const {
+GroundTruthCache::Checked GroundTruthCache::check(const std::string& key) const {
   const fs::path path = pathFor(key);
-  if (!fs::exists(path)) return std::nullopt;
-  std::string problem;
+  Checked result;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return result;
   try {
     Image image = readExr(path);
     const auto& meta = image.metadata();
-    auto storedKey = meta.find("cache.key");
-    auto storedSum = meta.find("cache.checksum");
-    if (storedKey == meta.end() || storedKey->second != key) {
-      problem = "its key does not match";
+    auto storedFormat = meta.find(kFormatField);
+    auto storedKey = meta.find(kKeyField);
+    auto storedSum = meta.find(kChecksumField);
+    if (storedFormat == meta.end() || storedFormat->second != kEntryFormat) {
+      result.problem = fmt::format("its format is not {}", kEntryFormat);
+    } else if (storedKey == meta.end() || storedKey->second != key) {
+      result.problem = "its key does not match";
     } else if (storedSum == meta.end()) {
-      problem = "it has no checksum";
-    } else if (storedSum->second != pixelChecksum(image)) {
-      problem = "its pixels do not match their checksum";
+      result.problem = "it has no checksum";
+    } else if (storedSum->second != entryChecksum(image)) {
+      result.problem = "its pixels or header do not match their checksum";
     } else {
-      return image;
+      result.image = std::move(image);
     }
-  } catch (const Error& e) {
-    problem = e.what();
+  } catch (const std::bad_alloc&) {
+    throw;  // out of memory says nothing about the entry
+  } catch (const std::exception& e) {
+    result.problem = e.what();
   }
-  spdlog::warn("cache entry {} is damaged ({}): recomputing", path.string(), problem);
-  std::error_code ec;
-  fs::remove(path, ec);
-  return std::nullopt;
+  return result;
+}
+
+bool GroundTruthCache::contains(const std::string& key) const {
+  const Checked entry = check(key);
+  if (!entry.problem.empty()) {
+    spdlog::warn("cache entry {} is damaged ({}): a run will recompute it", pathFor(key).string(),
+                 entry.problem);
+  }
+  return entry.image.has_value();
+}
+
+std::optional<Image> GroundTruthCache::load(const std::string& key) const {
+  Checked entry = check(key);
+  if (!entry.problem.empty()) {
+    spdlog::warn("cache entry {} is damaged ({}): recomputing", pathFor(key).string(), entry.problem);
+    std::error_code ec;
+    fs::remove(pathFor(key), ec);
+  }
+  return std::move(entry.image);
 }
 
 void GroundTruthCache::store(const std::string& key, Image image) const {
-  image.metadata()["cache.key"] = key;
-  image.metadata()["cache.checksum"] = pixelChecksum(image);
+  image.metadata().erase(kChecksumField);
+  image.metadata()[kFormatField] = kEntryFormat;
+  image.metadata()[kKeyField] = key;
+  image.metadata()[kChecksumField] = entryChecksum(image);
   writeExr(image, pathFor(key));
 }
 

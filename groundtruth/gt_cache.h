@@ -1,7 +1,9 @@
 // The content-addressed store of ground-truth images: an entry's key hashes everything its
-// values depend on, so a hit can be trusted and a miss recomputed. Writes are atomic (temp
-// file + rename); a truncated or corrupted entry (unreadable, or its pixel checksum or key do
-// not match) is reported and treated as a miss.
+// values depend on, so a hit can be trusted and a miss recomputed. Each entry carries its key
+// and a checksum of its pixels, and is verified whenever it is read or asked about; writes are
+// atomic (core/atomic_file.h), so many processes may share one cache without locks. A
+// truncated or corrupted entry (unreadable, or its key or checksum do not match) is reported,
+// naming the file, and treated as a miss.
 #pragma once
 
 #include <filesystem>
@@ -19,19 +21,35 @@ class GroundTruthCache {
  public:
   explicit GroundTruthCache(std::filesystem::path folder);
 
+  // `key` is alphanumeric (a ContentHash), at least 2 characters.
   [[nodiscard]] std::filesystem::path pathFor(const std::string& key) const;
+  // True when the entry is there and verifies (read in full: key and pixel checksum), as
+  // load() would find it; a damaged entry is reported but left for load() to remove.
   [[nodiscard]] bool contains(const std::string& key) const;
   // The entry, or nullopt when it is missing or damaged (damaged entries are removed).
   [[nodiscard]] std::optional<Image> load(const std::string& key) const;
-  // Stamps the key and a pixel checksum into the metadata, then writes atomically.
+  // Stamps the format, the key and the checksum into the metadata, then writes atomically.
   void store(const std::string& key, Image image) const;
 
   [[nodiscard]] const std::filesystem::path& folder() const { return folder_; }
 
-  // The hash of the channel names and pixel bits.
-  static std::string pixelChecksum(const Image& image);
+  // Header fields of an entry, and the entry format they belong to.
+  static constexpr const char* kFormatField = "cache.format";
+  static constexpr const char* kKeyField = "cache.key";
+  static constexpr const char* kChecksumField = "cache.checksum";
+  static constexpr const char* kEntryFormat = "gt-entry-2";
+
+  // The hash of the size, the channel names, the pixel bits and every metadata field but the
+  // checksum itself.
+  static std::string entryChecksum(const Image& image);
 
  private:
+  struct Checked {
+    std::optional<Image> image;  // set when the entry verifies
+    std::string problem;         // why it does not, when it is there
+  };
+  [[nodiscard]] Checked check(const std::string& key) const;
+
   std::filesystem::path folder_;
 };
 

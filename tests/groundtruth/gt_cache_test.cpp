@@ -52,8 +52,9 @@ TEST(GroundTruthCache, PixelsThatDoNotMatchTheirChecksumAreMisses) {
   testing::TempDir dir;
   GroundTruthCache cache(dir / "cache");
   Image image = sample();
-  image.metadata()["cache.key"] = "dd44";
-  image.metadata()["cache.checksum"] = GroundTruthCache::pixelChecksum(image);
+  image.metadata()[GroundTruthCache::kFormatField] = GroundTruthCache::kEntryFormat;
+  image.metadata()[GroundTruthCache::kKeyField] = "dd44";
+  image.metadata()[GroundTruthCache::kChecksumField] = GroundTruthCache::entryChecksum(image);
   image.channel("ao.V")[5] += 1.0f;  // damaged after the checksum was taken
   std::filesystem::create_directories(cache.pathFor("dd44").parent_path());
   writeExr(image, cache.pathFor("dd44"));

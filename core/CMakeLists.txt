@@ -4,6 +4,7 @@ add_library(fxtruth_core
   error.cpp
   image.cpp
   image_io.cpp
+  memory_estimate.cpp
   progress.cpp
   sampling.cpp
   content_hash.cpp

@@ -1,6 +1,7 @@
 #include "groundtruth/ao_truth.h"
 
 #include "core/content_hash.h"
+#include "core/memory_estimate.h"
 #include "groundtruth/gbuffer.h"
 #include "groundtruth/heightfield_ao.h"
 #include "scenes/scene_hash.h"
@@ -20,6 +21,8 @@ std::string aoTruthKey(const Scene& scene, const AoSettings& s, std::size_t radi
 
 AoTruth computeAoTruth(const RayScene& rays, const AoSettings& settings, AoReference reference,
                        const GroundTruthCache* cache) {
+  requireMemory(aoTruthMemory(rays.scene().resolution, settings.radii.size(), settings.maxSamples,
+                              reference == AoReference::HeightField));  // refused up front
   const Scene& scene = rays.scene();
   AoTruth truth;
   if (cache) {

@@ -4,6 +4,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/memory_estimate.h"
 #include "core/progress.h"
 #include "core/timer.h"
 #include "groundtruth/pinhole_camera.h"
@@ -31,6 +32,7 @@ struct Planes {
 }  // namespace
 
 Image renderGBuffer(const RayScene& rays, GBufferStats* stats) {
+  requireMemory(gbufferMemory(rays.scene().resolution));  // refused up front, not by bad_alloc
   const Scene& scene = rays.scene();
   const int width = scene.resolution.x;
   const int height = scene.resolution.y;

@@ -4,6 +4,7 @@
 
 #include "core/content_hash.h"
 #include "core/error.h"
+#include "core/memory_estimate.h"
 #include "scenes/scene_hash.h"
 
 namespace fxt {
@@ -44,6 +45,7 @@ std::string mbTruthKey(const Scene& scene, const MbSettings& s) {
 bool mbTruthIsSharpFrame(const Scene& scene) { return !scene.hasMotion(); }
 
 MbTruth computeMbTruth(const RayScene& rays, const MbSettings& settings, const GroundTruthCache* cache) {
+  requireMemory(mbTruthMemory(rays.scene().resolution, settings.maxSamples, rays.scene().hasMotion()));
   const Scene& scene = rays.scene();
   FXT_CHECK_MSG(!settings.exposure || *settings.exposure == scene.shutter.exposure,
                 "the RayScene's exposure {} is not the settings' {}: build it from withMbShutter()",

@@ -72,7 +72,8 @@ GroundTruthCache::Checked GroundTruthCache::check(const std::string& key) const 
   } catch (const std::bad_alloc&) {
     throw;  // out of memory says nothing about the entry
   } catch (const std::exception& e) {
-    result.problem = e.what();
+    const std::string what = e.what(), prefix = path.string() + ": ";
+    result.problem = what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;  // named once
   }
   return result;
 }

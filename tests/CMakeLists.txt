@@ -12,7 +12,8 @@ endfunction()
 
 fxtruth_test(core_tests
   SOURCES core/image_test.cpp core/image_io_test.cpp core/progress_test.cpp core/sampling_test.cpp
-  LIBS fxtruth::core)
+          core/atomic_file_test.cpp core/memory_estimate_test.cpp
+  LIBS fxtruth::core GTest::gmock)
 
 fxtruth_test(scenes_tests
   SOURCES scenes/transform_track_test.cpp scenes/gltf_loader_test.cpp scenes/manifest_loader_test.cpp
@@ -24,7 +25,8 @@ fxtruth_test(groundtruth_tests
           groundtruth/gt_cache_test.cpp
           groundtruth/mb_estimator_test.cpp groundtruth/mb_integrator_test.cpp
           groundtruth/mb_truth_test.cpp groundtruth/motion_footprint_test.cpp
-  LIBS fxtruth::groundtruth TBB::tbb)
+          groundtruth/memory_estimate_test.cpp
+  LIBS fxtruth::groundtruth TBB::tbb GTest::gmock)
 
 fxtruth_test(app_tests
   SOURCES app/cli_test.cpp app/run_test.cpp
@@ -45,7 +47,8 @@ target_compile_definitions(effects_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:f
 add_dependencies(effects_tests fxtruth)
 
 fxtruth_test(pipeline_tests
-  SOURCES pipeline/result_table_test.cpp pipeline/sweep_test.cpp
+  SOURCES pipeline/result_table_test.cpp pipeline/sweep_test.cpp pipeline/row_store_test.cpp
+          pipeline/store_test.cpp
   LIBS fxtruth::pipeline nlohmann_json::nlohmann_json)
 
 # metrics: known answers first; the FLIP parity test runs NVIDIA's flip-evaluator from the

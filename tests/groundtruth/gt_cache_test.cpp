@@ -61,6 +61,44 @@ TEST(GroundTruthCache, PixelsThatDoNotMatchTheirChecksumAreMisses) {
   EXPECT_FALSE(cache.load("dd44").has_value());
 }
 
+// contains() answers what load() would: --dry-run must not call a damaged entry "cached".
+TEST(GroundTruthCache, ContainsVerifiesTheEntryLikeLoad) {
+  testing::TempDir dir;
+  GroundTruthCache cache(dir / "cache");
+  EXPECT_FALSE(cache.contains("ee55"));
+  cache.store("ee55", sample());
+  EXPECT_TRUE(cache.contains("ee55"));
+
+  std::filesystem::resize_file(cache.pathFor("ee55"), std::filesystem::file_size(cache.pathFor("ee55")) - 10);
+  EXPECT_FALSE(cache.contains("ee55"));
+  EXPECT_TRUE(std::filesystem::exists(cache.pathFor("ee55"))) << "contains() only reports";
+  EXPECT_FALSE(cache.load("ee55").has_value());
+  EXPECT_FALSE(std::filesystem::exists(cache.pathFor("ee55"))) << "load() removes";
+
+  // A whole, readable EXR whose header was edited after the checksum (here: a radius).
+  cache.store("ff66", sample());
+  Image edited = readExr(cache.pathFor("ff66"));
+  edited.metadata()["ao.radius"] = "2";
+  writeExr(edited, cache.pathFor("ff66"));
+  EXPECT_FALSE(cache.contains("ff66"));
+  EXPECT_FALSE(cache.load("ff66").has_value());
+
+  // An entry of another key, copied in place, is never returned for this one.
+  cache.store("aa77", sample());
+  std::filesystem::create_directories(cache.pathFor("bb88").parent_path());
+  std::filesystem::copy_file(cache.pathFor("aa77"), cache.pathFor("bb88"));
+  EXPECT_FALSE(cache.contains("bb88"));
+  EXPECT_TRUE(cache.contains("aa77"));
+
+  // An entry without the format field (written by an older fxtruth) is recomputed too.
+  Image old = sample();
+  old.metadata()[GroundTruthCache::kKeyField] = "cc99";
+  old.metadata()[GroundTruthCache::kChecksumField] = GroundTruthCache::entryChecksum(old);
+  std::filesystem::create_directories(cache.pathFor("cc99").parent_path());
+  writeExr(old, cache.pathFor("cc99"));
+  EXPECT_FALSE(cache.contains("cc99"));
+}
+
 TEST(AoTruth, SecondRunComesFromTheCacheAndDamageIsRecomputed) {
   testing::TempDir dir;
   GroundTruthCache cache(dir / "cache");

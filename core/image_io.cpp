@@ -1,11 +1,15 @@
 #include "core/image_io.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <span>
+#include <system_error>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -23,17 +27,104 @@ constexpr const char* kMetaPrefix = "fxtruth.";
 // a strip costs width * 64 * channels floats instead of a second copy of the whole image.
 constexpr int kStripRows = 64;
 
+// The writer's file, written with checked system calls. OpenImageIO's own file proxy writes
+// through stdio and misses a failed final flush: on a full disk a small EXR came out truncated
+// and was reported written. Sequential writes are buffered here; the first failure is kept.
+class CheckedFileProxy final : public OIIO::Filesystem::IOProxy {
+ public:
+  explicit CheckedFileProxy(const fs::path& path) : IOProxy(path.string(), Write) {
+    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd_ < 0) {
+      failure_ = errno;
+      m_mode = Closed;
+    }
+  }
+  ~CheckedFileProxy() override {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  CheckedFileProxy(const CheckedFileProxy&) = delete;
+  CheckedFileProxy& operator=(const CheckedFileProxy&) = delete;
+
+  const char* proxytype() const override { return "fxtruth-checked-file"; }
+  size_t write(const void* data, size_t size) override {
+    if (m_pos != bufferStart_ + static_cast<int64_t>(buffer_.size())) flushBuffer();
+    if (buffer_.empty()) bufferStart_ = m_pos;
+    const auto* bytes = static_cast<const char*>(data);
+    buffer_.insert(buffer_.end(), bytes, bytes + size);
+    m_pos += static_cast<int64_t>(size);
+    if (buffer_.size() >= kBufferBytes) flushBuffer();
+    return failure_ ? 0 : size;
+  }
+  size_t pwrite(const void* data, size_t size, int64_t offset) override {
+    flushBuffer();
+    return writeAt(data, size, offset);
+  }
+  size_t size() const override {
+    return static_cast<size_t>(std::max(extent_, bufferStart_ + static_cast<int64_t>(buffer_.size())));
+  }
+  void flush() const override { flushBuffer(); }
+  void close() override {
+    flushBuffer();
+    if (fd_ >= 0 && ::close(fd_) != 0 && !failure_) failure_ = errno;
+    fd_ = -1;
+    m_mode = Closed;
+  }
+  // The errno of the first failed call, 0 when all succeeded.
+  [[nodiscard]] int failure() const { return failure_; }
+
+ private:
+  static constexpr std::size_t kBufferBytes = 1 << 20;
+
+  size_t writeAt(const void* data, size_t size, int64_t offset) const {
+    size_t done = 0;
+    while (done < size && !failure_) {
+      const ssize_t n = ::pwrite(fd_, static_cast<const char*>(data) + done, size - done,
+                                 static_cast<off_t>(offset + static_cast<int64_t>(done)));
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        failure_ = errno;
+        break;
+      }
+      done += static_cast<size_t>(n);
+    }
+    extent_ = std::max(extent_, offset + static_cast<int64_t>(done));
+    return done;
+  }
+  void flushBuffer() const {
+    if (buffer_.empty()) return;
+    (void)writeAt(buffer_.data(), buffer_.size(), bufferStart_);
+    buffer_.clear();
+  }
+
+  int fd_ = -1;
+  mutable int failure_ = 0;
+  mutable std::vector<char> buffer_;  // bytes at [bufferStart_, bufferStart_ + size)
+  mutable int64_t bufferStart_ = 0;
+  mutable int64_t extent_ = 0;
+};
+
 // `fill(y0, y1, strip)` interleaves rows [y0, y1) into `strip`. The file appears whole or not
 // at all (AtomicFileWrite); any failure names the file and leaves nothing behind.
 template <typename Fill>
 void writeWithOiio(const fs::path& path, const OIIO::ImageSpec& spec, std::size_t bytesPerValue, Fill&& fill) {
   AtomicFileWrite file(path);
-  // The writer is chosen by the target's extension; it writes to the temporary name.
+  CheckedFileProxy proxy(file.tempPath());
+  if (proxy.failure()) {
+    throw makeError("{}: cannot create a temporary file in its folder: {}", path.string(),
+                    std::system_category().message(proxy.failure()));
+  }
+  // The writer is chosen by the target's extension; it writes through the proxy.
   auto out = OIIO::ImageOutput::create(path.string());
   if (!out) throw makeError("{}: no image writer: {}", path.string(), OIIO::geterror());
-  if (!out->open(file.tempPath().string(), spec)) {
+  FXT_CHECK_MSG(out->supports("ioproxy"), "the {} writer takes no IOProxy", out->format_name());
+  if (!out->set_ioproxy(&proxy) || !out->open(file.tempPath().string(), spec)) {
     throw makeError("{}: cannot open for writing: {}", path.string(), out->geterror());
   }
+  // The system's reason when a call failed, else the writer's own words.
+  auto failed = [&](std::string why) {
+    if (proxy.failure()) why = std::system_category().message(proxy.failure()) + (why.empty() ? "" : " (" + why + ")");
+    return makeError("{}: write failed: {}", path.string(), why);
+  };
   const std::size_t rowValues = static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.nchannels);
   std::vector<unsigned char> strip(rowValues * static_cast<std::size_t>(std::min(kStripRows, spec.height)) * bytesPerValue);
   for (int y0 = 0; y0 < spec.height; y0 += kStripRows) {
@@ -42,10 +133,12 @@ void writeWithOiio(const fs::path& path, const OIIO::ImageSpec& spec, std::size_
     if (!out->write_scanlines(y0, y1, 0, spec.format, strip.data())) {
       const std::string why = out->geterror();
       (void)out->close();
-      throw makeError("{}: write failed: {}", path.string(), why);
+      throw failed(why);
     }
   }
-  if (!out->close()) throw makeError("{}: write failed: {}", path.string(), out->geterror());
+  const bool closed = out->close();
+  proxy.close();
+  if (!closed || proxy.failure()) throw failed(closed ? "" : out->geterror());
   file.commit();
 }
 

@@ -29,8 +29,8 @@ fxtruth_test(groundtruth_tests
   LIBS fxtruth::groundtruth TBB::tbb GTest::gmock)
 
 fxtruth_test(app_tests
-  SOURCES app/cli_test.cpp app/run_test.cpp
-  LIBS fxtruth::core)
+  SOURCES app/cli_test.cpp app/run_test.cpp app/store_cli_test.cpp
+  LIBS fxtruth::core nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(app_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
 add_dependencies(app_tests fxtruth)
 

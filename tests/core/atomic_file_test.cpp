@@ -137,11 +137,11 @@ TEST(AtomicFile, ConcurrentWritersOfOneTargetLeaveOneWholeVersion) {
   EXPECT_EQ(listing(dir.path()), (std::set<std::string>{"rows", "rows/same.json"}));
 }
 
-// In a child process whose files may not grow past 64 KiB, as a full disk would stop them:
-// exits 0 when `write` threw an fxt::Error naming `target` and `reason`.
-[[noreturn]] void fullDiskChild(const fs::path& target, const std::string& reason, const std::function<void()>& write) {
+// In a child process whose files may not grow past `bytes`, as a full disk would stop them:
+// exits 0 when `write` threw an fxt::Error naming `target` and the system's reason.
+[[noreturn]] void fullDiskChild(rlim_t bytes, const fs::path& target, const std::function<void()>& write) {
   std::signal(SIGXFSZ, SIG_IGN);  // write() then fails with EFBIG instead of killing us
-  const rlimit limit{64 * 1024, 64 * 1024};
+  const rlimit limit{bytes, bytes};
   ::setrlimit(RLIMIT_FSIZE, &limit);
   std::string message = "no error";
   try {
@@ -151,7 +151,7 @@ TEST(AtomicFile, ConcurrentWritersOfOneTargetLeaveOneWholeVersion) {
   }
   std::fprintf(stderr, "%s\n", message.c_str());
   const bool named = message.find(target.string()) != std::string::npos;
-  std::_Exit(named && message.find(reason) != std::string::npos ? 0 : 1);
+  std::_Exit(named && message.find("File too large") != std::string::npos ? 0 : 1);
 }
 
 // The death test's child re-runs the test from its start (the threadsafe style re-executes
@@ -159,45 +159,68 @@ TEST(AtomicFile, ConcurrentWritersOfOneTargetLeaveOneWholeVersion) {
 // the parent's, handed over through the environment.
 constexpr const char* kSharedFolder = "FXTRUTH_TEST_FULL_DISK_FOLDER";
 
-fs::path sharedFolder(std::optional<testing::TempDir>& own) {
-  if (const char* inherited = std::getenv(kSharedFolder)) return inherited;
-  own.emplace();
-  ::setenv(kSharedFolder, own->path().c_str(), 1);
-  return own->path();
-}
+class SharedFolder {
+ public:
+  SharedFolder() {
+    if (const char* inherited = std::getenv(kSharedFolder)) {
+      path_ = inherited;
+    } else {
+      own_.emplace();
+      path_ = own_->path();
+      ::setenv(kSharedFolder, path_.c_str(), 1);
+    }
+  }
+  ~SharedFolder() {
+    if (own_) ::unsetenv(kSharedFolder);
+  }
+  SharedFolder(const SharedFolder&) = delete;
+  SharedFolder& operator=(const SharedFolder&) = delete;
+  [[nodiscard]] const fs::path& path() const { return path_; }
 
-void expectFullDiskError(const fs::path& target, const std::string& reason, const std::function<void()>& write) {
+ private:
+  std::optional<testing::TempDir> own_;
+  fs::path path_;
+};
+
+void expectFullDiskError(rlim_t bytes, const fs::path& target, const std::function<void()>& write) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
-  EXPECT_EXIT(fullDiskChild(target, reason, write), ::testing::ExitedWithCode(0), "");
-  ::unsetenv(kSharedFolder);
+  EXPECT_EXIT(fullDiskChild(bytes, target, write), ::testing::ExitedWithCode(0), "");
 }
 
 TEST(AtomicFile, AFullDiskIsAnErrorAndKeepsTheOldFile) {
-  std::optional<testing::TempDir> own;
-  const fs::path dir = sharedFolder(own);
+  const SharedFolder shared;
+  const fs::path& dir = shared.path();
   const fs::path target = dir / "summary.md";
   writeFileAtomically(target, "the old summary\n");
-  expectFullDiskError(target, "File too large", [&] { writeFileAtomically(target, std::string(1 << 20, 's')); });
+  expectFullDiskError(64 << 10, target, [&] { writeFileAtomically(target, std::string(1 << 20, 's')); });
   EXPECT_EQ(readAll(target), "the old summary\n");
   EXPECT_EQ(listing(dir), (std::set<std::string>{"summary.md"}));
 }
 
-TEST(AtomicFile, AFullDiskFailsAnExrWriteAndLeavesNothing) {
-  std::optional<testing::TempDir> own;
-  const fs::path dir = sharedFolder(own);
-  Image image(256, 256);
-  auto v = image.addChannel("ao.V");
-  std::uint32_t state = 12345;  // incompressible noise: the file is ~256 KiB, over the limit
-  for (float& x : v) {
+Image noise(int side) {
+  Image image(side, side);
+  std::uint32_t state = 12345;  // incompressible: the file is about 4 bytes per pixel
+  for (float& x : image.addChannel("ao.V")) {
     state = state * 1664525u + 1013904223u;
     x = static_cast<float>(state) / 4294967296.0f;
   }
-  const fs::path target = dir / "cache/ab/abcd.exr";
-  // OpenEXR reports its own words ("File output failed"), not errno's.
-  expectFullDiskError(target, "write failed", [&] { writeExr(image, target); });
-  EXPECT_EQ(listing(dir), (std::set<std::string>{"cache", "cache/ab"}));
-  writeExr(image, target);  // without the limit it writes, and reads back
-  EXPECT_EQ(readExr(target).at("ao.V", 7, 9), image.at("ao.V", 7, 9));
+  return image;
+}
+
+// Large files fail while pixels are written; small ones only when the last buffer is flushed
+// at close, which OpenImageIO's own file writer does not check (such an EXR came out
+// truncated and reported written).
+TEST(AtomicFile, AFullDiskFailsAnExrWriteLargeOrSmallAndLeavesNothing) {
+  const SharedFolder shared;
+  const fs::path& dir = shared.path();
+  const fs::path large = dir / "cache/ab/abcd.exr";
+  const fs::path small = dir / "cache/cd/cdef.exr";
+  expectFullDiskError(64 << 10, large, [&] { writeExr(noise(256), large); });
+  expectFullDiskError(2 << 10, small, [&] { writeExr(noise(32), small); });
+  expectFullDiskError(2 << 10, dir / "a.png", [&] { writePng(noise(32), {"ao.V"}, dir / "a.png"); });
+  EXPECT_EQ(listing(dir), (std::set<std::string>{"cache", "cache/ab", "cache/cd"}));
+  writeExr(noise(32), small);  // without the limit it writes, and reads back
+  EXPECT_EQ(readExr(small).at("ao.V", 7, 9), noise(32).at("ao.V", 7, 9));
 }
 
 }  // namespace

@@ -56,12 +56,14 @@ std::vector<std::string> temporaries(const fs::path& dir) {
   return found;
 }
 
-// results.json as effect/setting -> row.
+// results.json's rows (a list, or the "rows" of an object) as effect/taps -> row: each tier of
+// the tiny spec has its own tap count.
 std::map<std::string, json> resultRows(const fs::path& out) {
   std::ifstream in(out / "results.json");
-  const json rows = json::parse(in);
+  const json doc = json::parse(in);
+  const json& rows = doc.is_object() ? doc.at("rows") : doc;
   std::map<std::string, json> bySetting;
-  for (const auto& r : rows) bySetting[r.at("effect").get<std::string>() + "/" + r.at("setting").get<std::string>()] = r;
+  for (const auto& r : rows) bySetting[r.at("effect").get<std::string>() + "/" + r.at("taps").dump()] = r;
   return bySetting;
 }
 
@@ -81,7 +83,7 @@ TEST(StoreCli, AnEditedRowIsRecomputedNotReported) {
   const std::string args = "-q sweep " + spec.string() + " --no-images -o " + (dir / "out").string();
   const auto first = testing::runFxtruth(dir, args);
   ASSERT_EQ(first.exitCode, 0) << first.output;
-  const double rmse = resultRows(dir / "out").at("ao/dx11").at("all.rmse").get<double>();
+  const double rmse = resultRows(dir / "out").at("ao/9").at("all.rmse").get<double>();
 
   fs::path edited;
   for (const auto& e : fs::directory_iterator(dir / "out/cache/rows")) {
@@ -89,7 +91,7 @@ TEST(StoreCli, AnEditedRowIsRecomputedNotReported) {
     std::ifstream(e.path()) >> j;
     std::map<std::string, json> cells;
     for (const auto& cell : j["row"]) cells[cell[0]] = cell[1];
-    if (cells["effect"] != "ao" || cells["setting"] != "dx11") continue;
+    if (cells["effect"] != "ao" || cells["taps"] != 9) continue;  // the DX11 tier
     for (auto& cell : j["row"]) {
       if (cell[0] == "all.rmse") cell[1] = cell[1].get<double>() / 2;
     }
@@ -101,7 +103,7 @@ TEST(StoreCli, AnEditedRowIsRecomputedNotReported) {
   ASSERT_EQ(second.exitCode, 0) << second.output;
   EXPECT_THAT(second.output, HasSubstr(edited.string()));  // the warning names the file
   EXPECT_THAT(second.output, HasSubstr("(1 computed, 3 reused)"));
-  EXPECT_EQ(resultRows(dir / "out").at("ao/dx11").at("all.rmse").get<double>(), rmse);
+  EXPECT_EQ(resultRows(dir / "out").at("ao/9").at("all.rmse").get<double>(), rmse);
 
   // A truncated truth entry: the plan no longer calls it cached.
   for (const auto& e : fs::recursive_directory_iterator(dir / "out/cache")) {

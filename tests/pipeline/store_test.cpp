@@ -28,16 +28,18 @@ SweepSpec tinySpec() {
   })", "tiny.sweep.json");
 }
 
+// Rows told apart by effect and taps (each tier has its own count), not by label wording.
 std::map<std::string, double> rmseBySetting(const SweepOutcome& o) {
   std::map<std::string, double> out;
-  for (const auto& r : o.rows.rows()) out[r.text("effect") + "/" + r.text("setting")] = *r.number("all.rmse");
+  for (const auto& r : o.rows.rows()) out[r.text("effect") + "/" + r.text("taps")] = *r.number("all.rmse");
   return out;
 }
 
-std::map<std::string, std::string> planStatus(const SweepSpec& spec, const RunOptions& options) {
-  std::map<std::string, std::string> out;
-  for (const auto& step : planSweep(spec, options)) out[step.job] = step.status;
-  return out;
+// How many plan steps whose job starts with `job` have `status`.
+int stepsWith(const SweepSpec& spec, const RunOptions& options, const std::string& job, const std::string& status) {
+  int n = 0;
+  for (const auto& step : planSweep(spec, options)) n += step.job.rfind(job, 0) == 0 && step.status == status;
+  return n;
 }
 
 // The cache's truth entry of `kind` ("ao" or "mb").
@@ -67,7 +69,7 @@ TEST(Store, DamagedRowsAndTruthEntriesAreFoundAndRecomputed) {
     std::ifstream(e.path()) >> j;
     std::map<std::string, nlohmann::json> cells;
     for (const auto& cell : j["row"]) cells[cell[0]] = cell[1];
-    if (cells["effect"] != "ao" || cells["setting"] != "dx11") continue;
+    if (cells["effect"] != "ao" || cells["taps"] != 9) continue;  // the DX11 tier
     for (auto& cell : j["row"]) {
       if (cell[0] == "all.rmse") cell[1] = cell[1].get<double>() / 2;
     }
@@ -75,9 +77,8 @@ TEST(Store, DamagedRowsAndTruthEntriesAreFoundAndRecomputed) {
     ++edited;
   }
   ASSERT_EQ(edited, 1u);
-  auto plan = planStatus(spec, options);
-  EXPECT_EQ(plan["shade+compare ao dx11 r=0.5"], "to run");
-  EXPECT_EQ(plan["shade+compare ao current-gen r=0.5"], "stored");
+  EXPECT_EQ(stepsWith(spec, options, "shade+compare", "to run"), 1);
+  EXPECT_EQ(stepsWith(spec, options, "shade+compare", "stored"), 3);
   const SweepOutcome second = runSweep(spec, options);
   EXPECT_EQ(second.rowsComputed, 1);
   EXPECT_EQ(second.rowsReused, 3);
@@ -94,18 +95,16 @@ TEST(Store, DamagedRowsAndTruthEntriesAreFoundAndRecomputed) {
   const float original = image.channel("mb.R")[7];
   image.channel("mb.R")[7] += 0.25f;
   writeExr(image, mb);
-  plan = planStatus(spec, options);
-  EXPECT_EQ(plan["truth ao r=0.5"], "to run");
-  EXPECT_EQ(plan["truth mb"], "to run");
+  EXPECT_EQ(stepsWith(spec, options, "truth ao", "to run"), 1);
+  EXPECT_EQ(stepsWith(spec, options, "truth mb", "to run"), 1);
   const SweepOutcome third = runSweep(spec, options);
   EXPECT_EQ(third.truthComputed, 2);
   EXPECT_EQ(third.truthReused, 0);
   // Recomputed to the same bits, so the stored rows (keyed by the truth) still hold.
   EXPECT_EQ(rmseBySetting(third), expected);
   EXPECT_EQ(readExr(mb).channel("mb.R")[7], original);
-  plan = planStatus(spec, options);
-  EXPECT_EQ(plan["truth ao r=0.5"], "cached");
-  EXPECT_EQ(plan["truth mb"], "cached");
+  EXPECT_EQ(stepsWith(spec, options, "truth ao", "cached"), 1);
+  EXPECT_EQ(stepsWith(spec, options, "truth mb", "cached"), 1);
 }
 
 }  // namespace

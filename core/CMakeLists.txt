@@ -1,8 +1,10 @@
 # core: the shared vocabulary (images and their files, errors, progress, timing, math types).
 add_library(fxtruth_core
+  atomic_file.cpp
   error.cpp
   image.cpp
   image_io.cpp
+  memory_estimate.cpp
   progress.cpp
   sampling.cpp
   content_hash.cpp

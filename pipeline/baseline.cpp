@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -9,7 +10,6 @@
 #include "core/error.h"
 #include "core/file_name.h"
 #include "core/image_io.h"
-#include "groundtruth/gt_cache.h"
 
 namespace fxt {
 
@@ -57,6 +57,19 @@ ResultRow rowOf(const json& cells, const std::string& where) {
     }
   }
   return row;
+}
+
+// Size, channel names (sorted: EXR keeps its own order) and pixel bits: what the gate compares.
+std::string pixelChecksum(const Image& image) {
+  ContentHash h;
+  h.value(image.width()).value(image.height());
+  std::vector<std::string> names = image.channelNames();
+  std::sort(names.begin(), names.end());
+  for (const auto& name : names) {
+    const auto plane = image.channel(name);
+    h.text(name).bytes(plane.data(), plane.size_bytes());
+  }
+  return h.hex();
 }
 
 json rowJson(const ResultRow& row) {
@@ -122,7 +135,7 @@ Baseline loadBaseline(const fs::path& folder) {
 Image loadBaselineImage(const fs::path& folder, const BaselineEntry& entry) {
   const fs::path path = folder / entry.image;
   Image image = readExr(path);
-  if (GroundTruthCache::pixelChecksum(image) != entry.imageChecksum) {
+  if (pixelChecksum(image) != entry.imageChecksum) {
     throw makeError("{}: the image does not match the checksum baseline.json records (edited or damaged); "
                     "recreate the baseline",
                     path.string());
@@ -138,7 +151,7 @@ void BaselineWriter::add(const ResultRow& row, const Image& image) {
   const std::string id = rowIdentity(row);
   BaselineEntry entry;
   entry.row = row;
-  entry.imageChecksum = GroundTruthCache::pixelChecksum(image);
+  entry.imageChecksum = pixelChecksum(image);
   entry.image = "images/" + safeFileStem(id) + "." + ContentHash().text(id).hex().substr(0, 8) + ".exr";
   writeExr(image, folder_ / entry.image);
   entries_[id] = std::move(entry);

@@ -23,7 +23,7 @@ std::string rowIdentity(const ResultRow& row);
 struct BaselineEntry {
   ResultRow row;               // the wide row as the approved shaders made it
   std::string image;           // relative to the baseline folder
-  std::string imageChecksum;   // GroundTruthCache::pixelChecksum of the image
+  std::string imageChecksum;   // of its size, channel names and pixel bits
 };
 
 struct Baseline {

@@ -12,7 +12,8 @@ endfunction()
 
 fxtruth_test(core_tests
   SOURCES core/image_test.cpp core/image_io_test.cpp core/progress_test.cpp core/sampling_test.cpp
-  LIBS fxtruth::core)
+          core/atomic_file_test.cpp core/memory_estimate_test.cpp
+  LIBS fxtruth::core GTest::gmock)
 
 fxtruth_test(scenes_tests
   SOURCES scenes/transform_track_test.cpp scenes/gltf_loader_test.cpp scenes/manifest_loader_test.cpp
@@ -24,10 +25,11 @@ fxtruth_test(groundtruth_tests
           groundtruth/gt_cache_test.cpp
           groundtruth/mb_estimator_test.cpp groundtruth/mb_integrator_test.cpp
           groundtruth/mb_truth_test.cpp groundtruth/motion_footprint_test.cpp
-  LIBS fxtruth::groundtruth TBB::tbb)
+          groundtruth/memory_estimate_test.cpp
+  LIBS fxtruth::groundtruth TBB::tbb GTest::gmock)
 
 fxtruth_test(app_tests
-  SOURCES app/cli_test.cpp app/run_test.cpp app/doc_examples_test.cpp app/gate_test.cpp
+  SOURCES app/cli_test.cpp app/run_test.cpp app/doc_examples_test.cpp app/gate_test.cpp app/store_cli_test.cpp
   LIBS fxtruth::core nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(app_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
 add_dependencies(app_tests fxtruth)
@@ -51,7 +53,8 @@ set(FXTRUTH_FLIP_PYTHON "${PROJECT_SOURCE_DIR}/build/pyenv/bin/python" CACHE FIL
     "Python with flip-evaluator 1.7, for the FLIP parity test")
 fxtruth_test(pipeline_tests
   SOURCES pipeline/result_table_test.cpp pipeline/sweep_test.cpp pipeline/sweep_plan_test.cpp
-          pipeline/sweep_outputs_test.cpp pipeline/tolerances_test.cpp
+          pipeline/sweep_outputs_test.cpp pipeline/tolerances_test.cpp pipeline/row_store_test.cpp
+          pipeline/store_test.cpp
   LIBS fxtruth::pipeline nlohmann_json::nlohmann_json GTest::gmock)
 # The tidy-tables check loads a run's tables in pandas (the same venv: tools/bootstrap.sh --tests).
 target_compile_definitions(pipeline_tests PRIVATE

@@ -80,7 +80,8 @@ bool isMetric(const std::string& column) {
 TEST(StoreCli, AnEditedRowIsRecomputedNotReported) {
   testing::TempDir dir;
   const fs::path spec = dir.write("tiny.sweep.json", kTinySpec);
-  const std::string args = "-q sweep " + spec.string() + " --no-images -o " + (dir / "out").string();
+  // Not -q: the run's closing line says what was computed and what reused.
+  const std::string args = "sweep " + spec.string() + " --no-images -o " + (dir / "out").string();
   const auto first = testing::runFxtruth(dir, args);
   ASSERT_EQ(first.exitCode, 0) << first.output;
   const double rmse = resultRows(dir / "out").at("ao/9").at("all.rmse").get<double>();
@@ -91,7 +92,9 @@ TEST(StoreCli, AnEditedRowIsRecomputedNotReported) {
     std::ifstream(e.path()) >> j;
     std::map<std::string, json> cells;
     for (const auto& cell : j["row"]) cells[cell[0]] = cell[1];
-    if (cells["effect"] != "ao" || cells["taps"] != 9) continue;  // the DX11 tier
+    // Stored rows hold what was computed (the runner adds who they are about): an AO row has a
+    // radius; the DX11 tier has 9 taps.
+    if (!cells.count("radius") || cells["taps"] != 9) continue;
     for (auto& cell : j["row"]) {
       if (cell[0] == "all.rmse") cell[1] = cell[1].get<double>() / 2;
     }

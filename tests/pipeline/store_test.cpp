@@ -69,7 +69,9 @@ TEST(Store, DamagedRowsAndTruthEntriesAreFoundAndRecomputed) {
     std::ifstream(e.path()) >> j;
     std::map<std::string, nlohmann::json> cells;
     for (const auto& cell : j["row"]) cells[cell[0]] = cell[1];
-    if (cells["effect"] != "ao" || cells["taps"] != 9) continue;  // the DX11 tier
+    // Stored rows hold what was computed (the runner adds who they are about): an AO row has a
+    // radius; the DX11 tier has 9 taps.
+    if (!cells.count("radius") || cells["taps"] != 9) continue;
     for (auto& cell : j["row"]) {
       if (cell[0] == "all.rmse") cell[1] = cell[1].get<double>() / 2;
     }

@@ -385,12 +385,13 @@ Scene parseManifest(const std::string& text, const fs::path& file, const SceneLo
     scene.lighting.ambient = f.number("ambient", 1.0);
     scene.lighting.strength = f.number("strength", 0.0);
     const dvec3 d = f.vector3("to_light", dvec3(0, 1, 0));
-    for (const char* key : {"ambient", "strength"}) {
-      const double v = std::string(key) == "ambient" ? scene.lighting.ambient : scene.lighting.strength;
+    auto radiance = [&](const char* key, double v) {
       if (!(v >= 0.0 && v <= limits::kMaxRadiance)) {
         throw makeError("{}: {} is outside [0, {}]", f.at(key), v, limits::kMaxRadiance);
       }
-    }
+    };
+    radiance("ambient", scene.lighting.ambient);
+    radiance("strength", scene.lighting.strength);
     limits::checkTranslation(d, 1e6, f.at("to_light"));
     if (glm::length(d) < 1e-12) throw makeError("{}: zero direction", f.at("to_light"));
     scene.lighting.toLight = glm::normalize(d);

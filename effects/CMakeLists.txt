@@ -8,10 +8,13 @@ find_program(FXTRUTH_GLSLANG_VALIDATOR glslangValidator REQUIRED)  # Debian: gls
 
 add_library(fxtruth_effects
   vulkan/vk_result.cpp
+  vulkan/shader_timeout.cpp
+  vulkan/output_check.cpp
   vulkan/device_selection.cpp
   vulkan/pipeline_cache.cpp
   vulkan/vulkan_context.cpp
   vulkan/gpu_buffer.cpp
+  vulkan/buffer_pool.cpp
   vulkan/gpu_image.cpp
   vulkan/compute_pipeline.cpp
   vulkan/command_recorder.cpp

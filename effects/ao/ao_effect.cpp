@@ -7,6 +7,7 @@
 #include "effects/vulkan/command_recorder.h"
 #include "effects/vulkan/gpu_buffer.h"
 #include "effects/vulkan/gpu_image.h"
+#include "effects/vulkan/output_check.h"
 #include "effects/vulkan/read_grid.h"
 
 namespace fxt {
@@ -16,6 +17,24 @@ namespace {
 AoVariant checkedVariant(const AoEffectSettings& settings) {
   validate(settings);
   return variantOf(settings);
+}
+
+// The atlas texels no level covers still hold the unwritten-texel fill; the intermediates give
+// them as 0, as the twin's atlas has them.
+TexelGrid<float> atlasWithoutFill(TexelGrid<float> atlas, const DepthMipAtlas& layout) {
+  std::vector<bool> covered(atlas.texels.size(), false);
+  for (const MipRect& r : layout.levels) {
+    for (int y = r.y; y < r.y + r.height; ++y) {
+      for (int x = r.x; x < r.x + r.width; ++x) {
+        covered[static_cast<std::size_t>(y) * static_cast<std::size_t>(atlas.width) +
+                static_cast<std::size_t>(x)] = true;
+      }
+    }
+  }
+  for (std::size_t i = 0; i < atlas.texels.size(); ++i) {
+    if (!covered[i]) atlas.texels[i] = 0.0f;
+  }
+  return atlas;
 }
 
 }  // namespace
@@ -42,16 +61,20 @@ AoEffectRun AoEffect::run(const AoEffectInputs& inputs, const AoRunOptions& opti
   const bool mips = c.mipLevels > 1;
   const bool blur = p.variant.blurRadius > 0;
 
-  vk::GpuImage depth(context_, c.width, c.height, VK_FORMAT_R32_SFLOAT);
+  vk::GpuImage depth(context_, c.width, c.height, VK_FORMAT_R32_SFLOAT, "ao depth");
   std::optional<vk::GpuImage> storedNormals;
-  if (fromGBuffer) storedNormals.emplace(context_, c.width, c.height, VK_FORMAT_R32G32B32A32_SFLOAT);
-  vk::GpuImage atlas(context_, p.atlas.width, p.atlas.height, VK_FORMAT_R32_SFLOAT);
-  vk::GpuImage normals(context_, c.width, c.height, VK_FORMAT_R32G32B32A32_SFLOAT);
-  vk::GpuImage gathered(context_, c.width, c.height, VK_FORMAT_R32G32_SFLOAT);
+  if (fromGBuffer) {
+    storedNormals.emplace(context_, c.width, c.height, VK_FORMAT_R32G32B32A32_SFLOAT,
+                          "ao G-buffer normals");
+  }
+  vk::GpuImage atlas(context_, p.atlas.width, p.atlas.height, VK_FORMAT_R32_SFLOAT,
+                     "ao depth mip atlas");
+  vk::GpuImage normals(context_, c.width, c.height, VK_FORMAT_R32G32B32A32_SFLOAT, "ao normals");
+  vk::GpuImage gathered(context_, c.width, c.height, VK_FORMAT_R32G32_SFLOAT, "ao gathered");
   std::optional<vk::GpuImage> blurredX, blurred;
   if (blur) {
-    blurredX.emplace(context_, c.width, c.height, VK_FORMAT_R32G32_SFLOAT);
-    blurred.emplace(context_, c.width, c.height, VK_FORMAT_R32G32_SFLOAT);
+    blurredX.emplace(context_, c.width, c.height, VK_FORMAT_R32G32_SFLOAT, "ao blurred x");
+    blurred.emplace(context_, c.width, c.height, VK_FORMAT_R32G32_SFLOAT, "ao blurred");
   }
   vk::GpuBuffer tables(context_, sizeof(shader::AoTables),
                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
@@ -64,6 +87,7 @@ AoEffectRun AoEffect::run(const AoEffectInputs& inputs, const AoRunOptions& opti
   commands.upload(depth, stored.depth.bytes());
   if (storedNormals) commands.upload(*storedNormals, stored.normals.bytes());
   commands.upload(tables, std::as_bytes(std::span(&p.tables, 1)));
+  // Filled with the unwritten-texel pattern, checked after read-back (vk::checkPassOutput).
   for (vk::GpuImage* written : {&atlas, &normals, &gathered}) commands.prepareForCompute(*written);
   if (blur) {
     commands.prepareForCompute(*blurredX);
@@ -102,18 +126,45 @@ AoEffectRun AoEffect::run(const AoEffectInputs& inputs, const AoRunOptions& opti
     timestamps.end(cb);
   }
 
-  const vk::GpuImage& output = blur ? *blurred : gathered;
-  const vk::Readback finalBack = commands.download(output);
-  std::optional<vk::Readback> atlasBack, normalsBack, gatheredBack, blurredXBack;
-  if (options.keepIntermediates) {
-    atlasBack = commands.download(atlas);
-    normalsBack = commands.download(normals);
-    gatheredBack = commands.download(gathered);
-    if (blur) blurredXBack = commands.download(*blurredX);
+  // Every pass's output comes back to be checked, not only the result.
+  const vk::Readback atlasBack = commands.download(atlas);
+  const vk::Readback normalsBack = commands.download(normals);
+  const vk::Readback gatheredBack = commands.download(gathered);
+  std::optional<vk::Readback> blurredXBack, blurredBack;
+  if (blur) {
+    blurredXBack = commands.download(*blurredX);
+    blurredBack = commands.download(*blurred);
   }
-  commands.submitAndWait();
+  commands.submitAndWait(&timestamps);
 
-  const auto packed = vk::readGrid<glm::vec2>(commands, finalBack, c.width, c.height);
+  // In the order the passes ran: the first pass that left a texel unwritten or non-finite is the
+  // one to name (the passes after it only read what it left). Each writes its own texels of the
+  // atlas; those no level covers are never written, nor read.
+  const auto writer = [this](const char* shader, const char* pass) {
+    return vk::passWriter(shaderRoot_, shader, pass);
+  };
+  const auto rect = [](const MipRect& r) { return vk::TexelRect{r.x, r.y, r.width, r.height}; };
+  vk::checkPassOutput(commands, atlasBack, atlas,
+                      writer(CameraSpaceZPass::kShader, CameraSpaceZPass::kName),
+                      rect(p.atlas.levels[0]));
+  vk::checkPassOutput(commands, normalsBack, normals,
+                      writer(fromGBuffer ? NormalPass::kDecodeShader : NormalPass::kFromDepthShader,
+                             NormalPass::kName));
+  const std::string mipWriter = writer(DepthMipPass::kShader, DepthMipPass::kName);
+  for (std::size_t m = 1; m < p.atlas.levels.size(); ++m) {
+    vk::checkPassOutput(commands, atlasBack, atlas, mipWriter, rect(p.atlas.levels[m]));
+  }
+  vk::checkPassOutput(commands, gatheredBack, gathered,
+                      writer(AoGatherPass::kShader, AoGatherPass::kName));
+  if (blur) {
+    vk::checkPassOutput(commands, *blurredXBack, *blurredX,
+                        writer(BilateralBlurPass::kShader, BilateralBlurPass::kHorizontalName));
+    vk::checkPassOutput(commands, *blurredBack, *blurred,
+                        writer(BilateralBlurPass::kShader, BilateralBlurPass::kVerticalName));
+  }
+
+  const auto packed =
+      vk::readGrid<glm::vec2>(commands, blur ? *blurredBack : gatheredBack, c.width, c.height);
   result.visibility = TexelGrid<float>(c.width, c.height);
   result.mask = TexelGrid<float>(c.width, c.height);
   for (std::size_t i = 0; i < packed.texels.size(); ++i) {
@@ -122,9 +173,10 @@ AoEffectRun AoEffect::run(const AoEffectInputs& inputs, const AoRunOptions& opti
   }
   if (options.keepIntermediates) {
     AoIntermediates mid;
-    mid.atlas = vk::readGrid<float>(commands, *atlasBack, p.atlas.width, p.atlas.height);
-    mid.normals = vk::readGrid<glm::vec4>(commands, *normalsBack, c.width, c.height);
-    mid.gathered = vk::readGrid<glm::vec2>(commands, *gatheredBack, c.width, c.height);
+    mid.atlas = atlasWithoutFill(
+        vk::readGrid<float>(commands, atlasBack, p.atlas.width, p.atlas.height), p.atlas);
+    mid.normals = vk::readGrid<glm::vec4>(commands, normalsBack, c.width, c.height);
+    mid.gathered = vk::readGrid<glm::vec2>(commands, gatheredBack, c.width, c.height);
     if (blur) {
       mid.blurredX = vk::readGrid<glm::vec2>(commands, *blurredXBack, c.width, c.height);
       mid.blurred = packed;

@@ -2,9 +2,9 @@
 
 #include <fmt/format.h>
 
-
 #include "effects/vulkan/command_recorder.h"
 #include "effects/vulkan/gpu_image.h"
+#include "effects/vulkan/output_check.h"
 #include "effects/vulkan/read_grid.h"
 
 namespace fxt {
@@ -41,13 +41,15 @@ MotionBlurRun MotionBlurEffect::run(const MotionBlurInputs& inputs,
   result.health = inspect(inputs);
   const auto& c = result.params.constants;
 
-  vk::GpuImage color(context_, c.width, c.height, VK_FORMAT_R32G32B32A32_SFLOAT);
-  vk::GpuImage velocity(context_, c.width, c.height, VK_FORMAT_R32G32_SFLOAT);
-  vk::GpuImage depth(context_, c.width, c.height, VK_FORMAT_R32_SFLOAT);
-  vk::GpuImage packed(context_, c.width, c.height, VK_FORMAT_R32G32B32A32_SFLOAT);
-  vk::GpuImage tileMax(context_, c.tilesX, c.tilesY, VK_FORMAT_R32G32_SFLOAT);
-  vk::GpuImage neighborMax(context_, c.tilesX, c.tilesY, VK_FORMAT_R32G32_SFLOAT);
-  vk::GpuImage output(context_, c.width, c.height, VK_FORMAT_R32G32B32A32_SFLOAT);
+  constexpr VkFormat kRgba = VK_FORMAT_R32G32B32A32_SFLOAT;
+  constexpr VkFormat kRg = VK_FORMAT_R32G32_SFLOAT;
+  vk::GpuImage color(context_, c.width, c.height, kRgba, "motion blur color");
+  vk::GpuImage velocity(context_, c.width, c.height, kRg, "motion blur velocity");
+  vk::GpuImage depth(context_, c.width, c.height, VK_FORMAT_R32_SFLOAT, "motion blur depth");
+  vk::GpuImage packed(context_, c.width, c.height, kRgba, "motion blur packed velocity");
+  vk::GpuImage tileMax(context_, c.tilesX, c.tilesY, kRg, "motion blur tile max");
+  vk::GpuImage neighborMax(context_, c.tilesX, c.tilesY, kRg, "motion blur neighbor max");
+  vk::GpuImage output(context_, c.width, c.height, kRgba, "motion blur output");
 
   vk::CommandRecorder commands(context_);
   vk::TimestampPool timestamps(context_, 4);
@@ -55,6 +57,7 @@ MotionBlurRun MotionBlurEffect::run(const MotionBlurInputs& inputs,
   commands.upload(color, inputs.color.bytes());
   commands.upload(velocity, inputs.velocity.bytes());
   commands.upload(depth, inputs.depth.bytes());
+  // Filled with the unwritten-texel pattern, checked after read-back (vk::checkPassOutput).
   for (vk::GpuImage* written : {&packed, &tileMax, &neighborMax, &output}) {
     commands.prepareForCompute(*written);
   }
@@ -78,21 +81,33 @@ MotionBlurRun MotionBlurEffect::run(const MotionBlurInputs& inputs,
   reconstruction_.record(commands, color, packed, neighborMax, output, result.params);
   timestamps.end(commands.handle());
 
+  // Every pass's output comes back to be checked, not only the result.
   const vk::Readback outputBack = commands.download(output);
-  std::optional<vk::Readback> packedBack, tileBack, neighborBack;
-  if (options.keepIntermediates) {
-    packedBack = commands.download(packed);
-    tileBack = commands.download(tileMax);
-    neighborBack = commands.download(neighborMax);
-  }
-  commands.submitAndWait();
+  const vk::Readback packedBack = commands.download(packed);
+  const vk::Readback tileBack = commands.download(tileMax);
+  const vk::Readback neighborBack = commands.download(neighborMax);
+  commands.submitAndWait(&timestamps);
+
+  // In the order the passes ran: the first pass that left a texel unwritten or non-finite is the
+  // one to name (the passes after it only read what it left).
+  const auto writer = [this](const char* shader, const char* pass) {
+    return vk::passWriter(shaderRoot_, shader, pass);
+  };
+  vk::checkPassOutput(commands, packedBack, packed,
+                      writer(VelocityPass::kShader, VelocityPass::kName));
+  vk::checkPassOutput(commands, tileBack, tileMax,
+                      writer(TileMaxPass::kShader, TileMaxPass::kName));
+  vk::checkPassOutput(commands, neighborBack, neighborMax,
+                      writer(NeighborMaxPass::kShader, NeighborMaxPass::kName));
+  vk::checkPassOutput(commands, outputBack, output,
+                      writer(ReconstructionPass::kShader, ReconstructionPass::kName));
 
   result.output = vk::readGrid<glm::vec4>(commands, outputBack, c.width, c.height);
   if (options.keepIntermediates) {
     result.intermediates =
-        MotionBlurIntermediates{readGrid<glm::vec4>(commands, *packedBack, c.width, c.height),
-                                readGrid<glm::vec2>(commands, *tileBack, c.tilesX, c.tilesY),
-                                readGrid<glm::vec2>(commands, *neighborBack, c.tilesX, c.tilesY)};
+        MotionBlurIntermediates{readGrid<glm::vec4>(commands, packedBack, c.width, c.height),
+                                readGrid<glm::vec2>(commands, tileBack, c.tilesX, c.tilesY),
+                                readGrid<glm::vec2>(commands, neighborBack, c.tilesX, c.tilesY)};
   }
   result.passTimes = timestamps.results();
   return result;

@@ -1,8 +1,13 @@
 #include "effects/vulkan/command_recorder.h"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cstring>
 
 #include "core/error.h"
+#include "effects/vulkan/output_check.h"
+#include "effects/vulkan/timestamp_pool.h"
 #include "effects/vulkan/vk_result.h"
 #include "effects/vulkan/vk_struct.h"
 #include "effects/vulkan/vulkan_context.h"
@@ -58,6 +63,10 @@ VkBufferImageCopy wholeImage(const GpuImage& image) {
   return region;  // bufferRowLength 0: rows are tightly packed
 }
 
+// Every staging buffer can go either way, so that the pool can hand any of them out again.
+constexpr VkBufferUsageFlags kStagingUsage =
+    VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+
 // Earlier shader work on an image that is about to be copied over or out of.
 constexpr VkPipelineStageFlags2 kShaderStage = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
 constexpr VkAccessFlags2 kShaderAccess =
@@ -72,25 +81,32 @@ CommandRecorder::CommandRecorder(const VulkanContext& context)
   FXT_VK_CHECK(vkBeginCommandBuffer(commands_.get(), &begin));
 }
 
-CommandRecorder::~CommandRecorder() = default;
+CommandRecorder::~CommandRecorder() {
+  // Unsubmitted commands never ran and submitted ones have finished: the device is done with
+  // every buffer. (A submission that did not finish ended the process in submitAndWait.)
+  for (auto& buffer : staging_) context_.buffers().give(std::move(buffer));
+}
+
+GpuBuffer& CommandRecorder::pooled(VkDeviceSize bytes, VkBufferUsageFlags usage,
+                                   BufferMemory memory) {
+  staging_.push_back(context_.buffers().take(bytes, usage, memory));
+  return *staging_.back();
+}
 
 void CommandRecorder::requireRecording() const {
   FXT_CHECK_MSG(!submitted_, "CommandRecorder used after submitAndWait()");
 }
 
 GpuBuffer& CommandRecorder::stage(std::span<const std::byte> bytes) {
-  auto buffer = std::make_unique<GpuBuffer>(
-      context_, bytes.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, BufferMemory::Staging);
-  std::memcpy(buffer->mapped().data(), bytes.data(), bytes.size());
-  staging_.push_back(std::move(buffer));
-  return *staging_.back();
+  GpuBuffer& buffer = pooled(bytes.size(), kStagingUsage, BufferMemory::Staging);
+  std::memcpy(buffer.mapped().data(), bytes.data(), bytes.size());
+  return buffer;
 }
 
 GpuBuffer& CommandRecorder::readbackBuffer(VkDeviceSize bytes) {
-  staging_.push_back(std::make_unique<GpuBuffer>(context_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                                 BufferMemory::Staging));
-  readbacks_.push_back(staging_.back().get());
-  return *staging_.back();
+  GpuBuffer& buffer = pooled(bytes, kStagingUsage, BufferMemory::Staging);
+  readbacks_.push_back({&buffer, static_cast<std::size_t>(bytes)});
+  return buffer;
 }
 
 void CommandRecorder::upload(GpuImage& image, std::span<const std::byte> texels) {
@@ -122,11 +138,31 @@ void CommandRecorder::upload(GpuBuffer& buffer, std::span<const std::byte> bytes
                 kShaderStage, VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_UNIFORM_READ_BIT);
 }
 
+const GpuBuffer& CommandRecorder::unwrittenFill(VkDeviceSize bytes) {
+  if (fill_ && fill_->size() >= bytes) return *fill_;
+  fill_ = &pooled(bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                  BufferMemory::DeviceLocal);
+  // Filled anew: a buffer from the pool holds what its last user left.
+  vkCmdFillBuffer(commands_.get(), fill_->handle(), 0, VK_WHOLE_SIZE, kUnwrittenBits);
+  // The copies into the images read what the fill wrote.
+  memoryBarrier(commands_.get(), VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+  return *fill_;
+}
+
 void CommandRecorder::prepareForCompute(GpuImage& image) {
   requireRecording();
-  // Old contents are discarded (UNDEFINED); shaders may write as soon as the layout is GENERAL.
-  imageBarrier(commands_.get(), image, VK_IMAGE_LAYOUT_GENERAL, kShaderStage, kShaderAccess,
-               kShaderStage, kShaderAccess);
+  const GpuBuffer& fill = unwrittenFill(image.byteSize());
+  // Old contents are overwritten: the copy waits for any shader still using the image, and needs
+  // it in transfer layout.
+  imageBarrier(commands_.get(), image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, kShaderStage,
+               kShaderAccess, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  const VkBufferImageCopy region = wholeImage(image);
+  vkCmdCopyBufferToImage(commands_.get(), fill.handle(), image.handle(),
+                         VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+  // Shaders recorded later write over the fill (and may read it), in the layout storage images use.
+  imageBarrier(commands_.get(), image, VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+               VK_ACCESS_2_TRANSFER_WRITE_BIT, kShaderStage, kShaderAccess);
 }
 
 VkDescriptorSet CommandRecorder::allocateSet(VkDescriptorSetLayout layout) {
@@ -172,6 +208,18 @@ void CommandRecorder::dispatch(const ComputePipeline& pipeline, std::span<const 
   FXT_CHECK_MSG(pushConstants.size() == pipeline.pushConstantBytes(),
                 "pipeline {}: {} push-constant bytes, it declares {}", pipeline.name(),
                 pushConstants.size(), pipeline.pushConstantBytes());
+
+  const auto& limit = context_.limits().maxComputeWorkGroupCount;
+  if (groupsX > limit[0] || groupsY > limit[1] || groupsZ > limit[2]) {
+    throw makeError(
+        "pipeline {}: {} x {} x {} workgroups, more than the Vulkan device {} allows "
+        "(maxComputeWorkGroupCount {} x {} x {})",
+        pipeline.name(), groupsX, groupsY, groupsZ, context_.info().name, limit[0], limit[1],
+        limit[2]);
+  }
+  if (std::find(shaders_.begin(), shaders_.end(), pipeline.name()) == shaders_.end()) {
+    shaders_.push_back(pipeline.name());
+  }
 
   const VkDescriptorSet set = allocateSet(pipeline.setLayout());
   std::vector<VkDescriptorImageInfo> images(resources.size());
@@ -246,7 +294,7 @@ Readback CommandRecorder::download(const GpuBuffer& buffer) {
   return {readbacks_.size() - 1};
 }
 
-void CommandRecorder::submitAndWait() {
+void CommandRecorder::submitAndWait(const TimestampPool* timestamps) {
   requireRecording();
   if (!readbacks_.empty()) {
     // The host reads the downloads once the fence signals.
@@ -255,13 +303,20 @@ void CommandRecorder::submitAndWait() {
   }
   FXT_VK_CHECK(vkEndCommandBuffer(commands_.get()));
   submitted_ = true;
-  context_.submitAndWait(commands_.get());
+  context_.submitAndWait(commands_.get(), [this, timestamps] {
+    const std::string shaders =
+        shaders_.empty() ? std::string("no shader") : fmt::format("{}", fmt::join(shaders_, ", "));
+    const auto pass = timestamps ? timestamps->unfinishedPass() : std::nullopt;
+    return pass ? fmt::format("shader pass '{}' (of a submission running {})", *pass, shaders)
+                : fmt::format("a submission running {}", shaders);
+  });
 }
 
 std::span<const std::byte> CommandRecorder::read(Readback readback) const {
   FXT_CHECK_MSG(submitted_, "CommandRecorder::read() before submitAndWait()");
   FXT_CHECK_LT(readback.index, readbacks_.size());
-  return readbacks_[readback.index]->mapped();
+  const Download& d = readbacks_[readback.index];
+  return d.buffer->mapped().first(d.bytes);
 }
 
 }  // namespace fxt::vk

@@ -1,12 +1,14 @@
 // Records one submission of compute work: uploads through staging buffers, dispatches with their
 // descriptor sets and push constants, the barriers between them, and downloads; then submits it
-// and waits. Staging buffers and descriptor pools live as long as the recorder.
+// and waits. Staging buffers (taken from the context's pool, given back at the end) and
+// descriptor pools live as long as the recorder.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
 #include <variant>
 #include <vector>
 
@@ -17,6 +19,7 @@
 
 namespace fxt::vk {
 
+class TimestampPool;
 class VulkanContext;
 
 // What a dispatch binds at binding i of set 0.
@@ -40,11 +43,15 @@ class CommandRecorder {
   // GENERAL layout, readable by the compute shaders recorded after it.
   void upload(GpuImage& image, std::span<const std::byte> texels);
   void upload(GpuBuffer& buffer, std::span<const std::byte> bytes);
-  // An image the shaders write before anything reads it: GENERAL, contents undefined.
+  // An image the shaders write before anything reads it: GENERAL, every channel of every texel
+  // kUnwrittenBits (output_check.h), so that a texel no dispatch writes is found after read-back.
+  // The fill is a buffer fill and a copy, bit-exact on any device (a clear would go through the
+  // format's float conversion, which may change a NaN's payload).
   void prepareForCompute(GpuImage& image);
 
   // Binds `resources` in binding order (they must match the pipeline's bindings), pushes
-  // `pushConstants` (the pipeline's size exactly) and dispatches `groups` workgroups.
+  // `pushConstants` (the pipeline's size exactly) and dispatches `groups` workgroups. Throws
+  // fxt::Error when a group count exceeds the device's maxComputeWorkGroupCount.
   void dispatch(const ComputePipeline& pipeline, std::span<const Resource> resources,
                 std::span<const std::byte> pushConstants, std::uint32_t groupsX,
                 std::uint32_t groupsY, std::uint32_t groupsZ = 1);
@@ -54,21 +61,31 @@ class CommandRecorder {
   [[nodiscard]] Readback download(const GpuImage& image);
   [[nodiscard]] Readback download(const GpuBuffer& buffer);
 
-  // Ends recording, submits, waits. Once only.
-  void submitAndWait();
+  // Ends recording, submits, waits. Once only. A submission still running after the shader
+  // timeout (shader_timeout.h) ends the process with exit code 2, naming the pass `timestamps`
+  // (when given) saw start but not finish, and every shader the submission runs.
+  void submitAndWait(const TimestampPool* timestamps = nullptr);
   // The bytes of a download, valid until the recorder is destroyed.
   [[nodiscard]] std::span<const std::byte> read(Readback readback) const;
 
  private:
   GpuBuffer& stage(std::span<const std::byte> bytes);
   GpuBuffer& readbackBuffer(VkDeviceSize bytes);
+  GpuBuffer& pooled(VkDeviceSize bytes, VkBufferUsageFlags usage, BufferMemory memory);
+  const GpuBuffer& unwrittenFill(VkDeviceSize bytes);
   VkDescriptorSet allocateSet(VkDescriptorSetLayout layout);
   void requireRecording() const;
 
   const VulkanContext& context_;
   UniqueCommandBuffer commands_;
   std::vector<std::unique_ptr<GpuBuffer>> staging_;
-  std::vector<GpuBuffer*> readbacks_;
+  struct Download {
+    const GpuBuffer* buffer;
+    std::size_t bytes;  // of the buffer, which may be larger (it comes from the pool)
+  };
+  std::vector<Download> readbacks_;
+  const GpuBuffer* fill_ = nullptr;  // kUnwrittenBits, the largest size asked for so far
+  std::vector<std::string> shaders_;  // every pipeline dispatched, in first-dispatch order
   std::vector<UniqueDescriptorPool> pools_;
   bool submitted_ = false;
 };

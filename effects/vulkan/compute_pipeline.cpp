@@ -1,6 +1,9 @@
 #include "effects/vulkan/compute_pipeline.h"
 
+#include <fmt/format.h>
+
 #include "core/error.h"
+#include "effects/vulkan/shader_timeout.h"
 #include "effects/vulkan/vk_result.h"
 #include "effects/vulkan/vk_struct.h"
 #include "effects/vulkan/vulkan_context.h"
@@ -107,8 +110,15 @@ ComputePipeline::ComputePipeline(const VulkanContext& context, const ComputePipe
   pipelineInfo.stage.pSpecializationInfo = &specialization;
   pipelineInfo.layout = layout;
   VkPipeline pipeline = VK_NULL_HANDLE;
-  const VkResult r = vkCreateComputePipelines(device, context.pipelineCache(), 1, &pipelineInfo,
-                                              nullptr, &pipeline);
+  VkResult r = VK_SUCCESS;
+  {
+    // The driver compiles the shader here (lavapipe: partly at the first dispatch, which the
+    // submission's wait bounds) and cannot be interrupted.
+    const Watchdog watchdog(context.shaderTimeout(),
+                            fmt::format("vkCreateComputePipelines for shader {}", desc.name));
+    r = vkCreateComputePipelines(device, context.pipelineCache(), 1, &pipelineInfo, nullptr,
+                                 &pipeline);
+  }
   if (r != VK_SUCCESS)
     throw makeError("pipeline {}: vkCreateComputePipelines failed: {}", desc.name, resultName(r));
   pipeline_ = UniquePipeline(device, pipeline);

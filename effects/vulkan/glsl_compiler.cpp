@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "effects/vulkan/shader_timeout.h"
 
 namespace fxt::vk {
 
@@ -120,7 +121,8 @@ std::string reformatLog(const std::string& log) {
 
 std::filesystem::path builtinShaderDir() { return FXTRUTH_SHADER_DIR; }
 
-GlslCompiler::GlslCompiler(std::filesystem::path shaderRoot) {
+GlslCompiler::GlslCompiler(std::filesystem::path shaderRoot, std::optional<double> timeoutSeconds)
+    : timeout_(shaderTimeout(timeoutSeconds)) {
   std::error_code ec;
   if (!std::filesystem::is_directory(shaderRoot, ec)) {
     throw makeError("--shaders {}: not a folder", shaderRoot.string());
@@ -145,6 +147,7 @@ CompiledShader GlslCompiler::compile(const std::filesystem::path& relativePath,
   std::string preamble;
   for (const auto& d : defines) preamble += fmt::format("#define {} {}\n", d.name, d.value);
 
+  const Watchdog watchdog(timeout_, fmt::format("glslang compiling shader {}", name));
   glslang::TShader shader(EShLangCompute);
   const char* text = source.c_str();
   const int length = static_cast<int>(source.size());

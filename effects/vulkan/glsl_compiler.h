@@ -3,8 +3,10 @@
 // folder only; every compile error comes back as "file:line: message".
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,8 +27,11 @@ struct CompiledShader {
 
 class GlslCompiler {
  public:
-  // Throws fxt::Error when `shaderRoot` is not a folder.
-  explicit GlslCompiler(std::filesystem::path shaderRoot = builtinShaderDir());
+  // Throws fxt::Error when `shaderRoot` is not a folder. A compile still running after
+  // `timeoutSeconds` (unset: $FXTRUTH_SHADER_TIMEOUT_S, else 60 s) ends the process with exit
+  // code 2 (shader_timeout.h): a preprocessor can be made to expand without end.
+  explicit GlslCompiler(std::filesystem::path shaderRoot = builtinShaderDir(),
+                        std::optional<double> timeoutSeconds = std::nullopt);
 
   [[nodiscard]] const std::filesystem::path& root() const { return root_; }
 
@@ -38,6 +43,7 @@ class GlslCompiler {
 
  private:
   std::filesystem::path root_;
+  std::chrono::duration<double> timeout_;
 };
 
 }  // namespace fxt::vk

@@ -9,7 +9,7 @@ namespace fxt::vk {
 
 GpuBuffer::GpuBuffer(const VulkanContext& context, VkDeviceSize bytes, VkBufferUsageFlags usage,
                      BufferMemory memory)
-    : size_(bytes) {
+    : size_(bytes), usage_(usage), memoryKind_(memory) {
   FXT_CHECK_MSG(bytes > 0, "empty GpuBuffer");
   const VkDevice device = context.device();
   auto info = vkStruct<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
@@ -22,6 +22,12 @@ GpuBuffer::GpuBuffer(const VulkanContext& context, VkDeviceSize bytes, VkBufferU
 
   VkMemoryRequirements requirements;
   vkGetBufferMemoryRequirements(device, buffer, &requirements);
+  if (requirements.size > context.maxAllocationBytes()) {
+    throw makeError(
+        "buffer of {} bytes: more than the Vulkan device {} allocates at once "
+        "(maxMemoryAllocationSize {})",
+        bytes, context.info().name, context.maxAllocationBytes());
+  }
   const VkMemoryPropertyFlags properties =
       memory == BufferMemory::Staging
           ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT

@@ -23,11 +23,15 @@ class GpuBuffer {
 
   [[nodiscard]] VkBuffer handle() const { return buffer_.get(); }
   [[nodiscard]] VkDeviceSize size() const { return size_; }
+  [[nodiscard]] VkBufferUsageFlags usage() const { return usage_; }
+  [[nodiscard]] BufferMemory memory() const { return memoryKind_; }
   // The mapped bytes of a Staging buffer (a broken invariant for a DeviceLocal one).
   [[nodiscard]] std::span<std::byte> mapped() const;
 
  private:
   VkDeviceSize size_;
+  VkBufferUsageFlags usage_;
+  BufferMemory memoryKind_;
   UniqueBuffer buffer_;
   UniqueDeviceMemory memory_;  // freeing it also unmaps it
   void* mapped_ = nullptr;

@@ -22,12 +22,26 @@ std::size_t texelBytes(VkFormat format) {
   return 0;
 }
 
-GpuImage::GpuImage(const VulkanContext& context, int width, int height, VkFormat format)
+GpuImage::GpuImage(const VulkanContext& context, int width, int height, VkFormat format,
+                   std::string_view name)
     : width_(width), height_(height), format_(format) {
-  const auto maxSide = static_cast<int>(context.limits().maxImageDimension2D);
-  if (width < 1 || height < 1 || width > maxSide || height > maxSide) {
-    throw makeError("image {}x{} does not fit the Vulkan device {} (each side 1..{})", width,
-                    height, context.info().name, maxSide);
+  if (width < 1 || height < 1) throw makeError("{}: {}x{} texels is empty", name, width, height);
+  const auto maxSide = context.limits().maxImageDimension2D;
+  if (static_cast<std::uint32_t>(width) > maxSide || static_cast<std::uint32_t>(height) > maxSide) {
+    throw makeError(
+        "{}: {}x{} texels, more than the Vulkan device {} allows (maxImageDimension2D {} per "
+        "side)",
+        name, width, height, context.info().name, maxSide);
+  }
+  // Before the image exists: the driver (and the validation layer) may refuse to create one
+  // this large at all.
+  const VkDeviceSize bytes = static_cast<VkDeviceSize>(width) * static_cast<VkDeviceSize>(height) *
+                             texelBytes(format);
+  if (bytes > context.maxAllocationBytes()) {
+    throw makeError(
+        "{}: {}x{} texels need {} bytes, more than the Vulkan device {} allocates at once "
+        "(maxMemoryAllocationSize {})",
+        name, width, height, bytes, context.info().name, context.maxAllocationBytes());
   }
   if (!context.supportsStorageImage(format)) {
     throw makeError("Vulkan device {} cannot use VkFormat {} as a storage image",
@@ -52,6 +66,12 @@ GpuImage::GpuImage(const VulkanContext& context, int width, int height, VkFormat
 
   VkMemoryRequirements requirements;
   vkGetImageMemoryRequirements(device, image, &requirements);
+  if (requirements.size > context.maxAllocationBytes()) {
+    throw makeError(
+        "{}: {}x{} texels need {} bytes, more than the Vulkan device {} allocates at once "
+        "(maxMemoryAllocationSize {})",
+        name, width, height, requirements.size, context.info().name, context.maxAllocationBytes());
+  }
   auto allocation = vkStruct<VkMemoryAllocateInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO);
   allocation.allocationSize = requirements.size;
   allocation.memoryTypeIndex =

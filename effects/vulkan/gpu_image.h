@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string_view>
 
 #include "effects/vulkan/vk_handle.h"
 
@@ -16,8 +17,11 @@ class VulkanContext;
 
 class GpuImage {
  public:
-  // Throws fxt::Error when the device cannot use `format` as a storage image.
-  GpuImage(const VulkanContext& context, int width, int height, VkFormat format);
+  // Throws fxt::Error, naming the image by `name`, when a side is 0 or over the device's
+  // maxImageDimension2D, when it needs more memory than one allocation may have
+  // (maxMemoryAllocationSize), or when the device cannot use `format` as a storage image.
+  GpuImage(const VulkanContext& context, int width, int height, VkFormat format,
+           std::string_view name = "image");
 
   [[nodiscard]] VkImage handle() const { return image_.get(); }
   [[nodiscard]] VkImageView view() const { return view_.get(); }

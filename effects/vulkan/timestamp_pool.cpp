@@ -13,6 +13,12 @@ TimestampPool::TimestampPool(const VulkanContext& context, std::uint32_t maxPass
       validBits_(context.info().timestampValidBits),
       periodNs_(context.info().timestampPeriodNs) {
   FXT_CHECK(maxPasses > 0);
+  auto eventInfo = vkStruct<VkEventCreateInfo>(VK_STRUCTURE_TYPE_EVENT_CREATE_INFO);
+  for (std::uint32_t i = 0; i < maxPasses; ++i) {
+    VkEvent event = VK_NULL_HANDLE;
+    FXT_VK_CHECK(vkCreateEvent(device_, &eventInfo, nullptr, &event));
+    passEnds_.emplace_back(device_, event);
+  }
   if (!supported()) return;
   auto info = vkStruct<VkQueryPoolCreateInfo>(VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO);
   info.queryType = VK_QUERY_TYPE_TIMESTAMP;
@@ -26,6 +32,9 @@ void TimestampPool::reset(VkCommandBuffer commands) {
   passes_.clear();
   open_ = false;
   if (supported()) vkCmdResetQueryPool(commands, pool_.get(), 0, 2 * maxPasses_);
+  for (const auto& event : passEnds_) {
+    vkCmdResetEvent2(commands, event.get(), VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT);
+  }
 }
 
 void TimestampPool::begin(VkCommandBuffer commands, std::string pass) {
@@ -48,6 +57,14 @@ void TimestampPool::end(VkCommandBuffer commands) {
   if (supported()) {
     vkCmdWriteTimestamp2(commands, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, pool_.get(), query);
   }
+  // Set, for the host to see, once the same work has finished.
+  auto barrier = vkStruct<VkMemoryBarrier2>(VK_STRUCTURE_TYPE_MEMORY_BARRIER_2);
+  barrier.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+  barrier.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
+  auto dependency = vkStruct<VkDependencyInfo>(VK_STRUCTURE_TYPE_DEPENDENCY_INFO);
+  dependency.memoryBarrierCount = 1;
+  dependency.pMemoryBarriers = &barrier;
+  vkCmdSetEvent2(commands, passEnds_[passes_.size() - 1].get(), &dependency);
 }
 
 std::vector<PassTime> TimestampPool::results() const {
@@ -66,6 +83,13 @@ std::vector<PassTime> TimestampPool::results() const {
     out.push_back({passes_[i], static_cast<double>(elapsed) * periodNs_});
   }
   return out;
+}
+
+std::optional<std::string> TimestampPool::unfinishedPass() const {
+  for (std::size_t i = 0; i < passes_.size(); ++i) {
+    if (vkGetEventStatus(device_, passEnds_[i].get()) != VK_EVENT_SET) return passes_[i];
+  }
+  return std::nullopt;
 }
 
 void recordPassTimes(const std::vector<PassTime>& times, std::map<std::string, std::string>& metadata) {

@@ -1,9 +1,13 @@
 // Device timestamps around each pass of a submission, converted to nanoseconds with the
-// device's timestampPeriod. On lavapipe they are CPU time; the same code times a real GPU.
+// device's timestampPeriod. On lavapipe they are CPU time; the same code times a real GPU. Each
+// pass's end also sets an event, which the host can read while the submission runs (query
+// results cannot be: lavapipe waits for the queue), so that a submission that does not finish
+// names the pass it is stuck in.
 #pragma once
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +37,9 @@ class TimestampPool {
 
   // The passes in recording order; valid once the submission has finished.
   [[nodiscard]] std::vector<PassTime> results() const;
+  // While the submission runs: the first pass whose end event the device has not set yet (the
+  // one running, or the next to run); nullopt once all are done.
+  [[nodiscard]] std::optional<std::string> unfinishedPass() const;
 
  private:
   VkDevice device_;
@@ -40,6 +47,7 @@ class TimestampPool {
   std::uint32_t validBits_;
   double periodNs_;
   UniqueQueryPool pool_;
+  std::vector<UniqueEvent> passEnds_;  // one per pass, in recording order
   std::vector<std::string> passes_;
   bool open_ = false;
 };

@@ -44,6 +44,7 @@ using UniqueCommandPool = DeviceHandle<VkCommandPool, vkDestroyCommandPool>;
 using UniqueDescriptorPool = DeviceHandle<VkDescriptorPool, vkDestroyDescriptorPool>;
 using UniqueDescriptorSetLayout = DeviceHandle<VkDescriptorSetLayout, vkDestroyDescriptorSetLayout>;
 using UniqueDeviceMemory = DeviceHandle<VkDeviceMemory, vkFreeMemory>;
+using UniqueEvent = DeviceHandle<VkEvent, vkDestroyEvent>;
 using UniqueFence = DeviceHandle<VkFence, vkDestroyFence>;
 using UniqueImage = DeviceHandle<VkImage, vkDestroyImage>;
 using UniqueImageView = DeviceHandle<VkImageView, vkDestroyImageView>;

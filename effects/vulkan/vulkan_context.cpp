@@ -14,6 +14,10 @@ namespace fxt::vk {
 
 namespace {
 
+// What the buffer pool keeps between runs: the staging and fill buffers of a few runs at
+// 1920x1080, and all of them at the sizes fxtruth usually runs.
+constexpr VkDeviceSize kKeptBufferBytes = 256ull << 20;
+
 constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
 constexpr std::uint32_t kRequiredApi = VK_API_VERSION_1_3;
 
@@ -170,7 +174,8 @@ std::vector<VkPhysicalDevice> physicalDevices(VkInstance instance) {
 
 }  // namespace
 
-VulkanContext::VulkanContext(const VulkanOptions& options) {
+VulkanContext::VulkanContext(const VulkanOptions& options)
+    : shaderTimeout_(vk::shaderTimeout(options.shaderTimeoutSeconds)) {
   validation_ = validationWanted(options.validation);
   if (validation_ && !layerInstalled(kValidationLayer)) {
     if (options.validation == Validation::On) {
@@ -202,9 +207,15 @@ VulkanContext::VulkanContext(const VulkanOptions& options) {
   info_ = selectDevice(infos, options.device);
   physical_ = devices[static_cast<std::size_t>(info_.index)];
   queueFamily_ = chooseComputeQueue(physical_).family;
-  VkPhysicalDeviceProperties properties;
-  vkGetPhysicalDeviceProperties(physical_, &properties);
+  auto maintenance3 = vkStruct<VkPhysicalDeviceMaintenance3Properties>(
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES);
+  auto properties2 =
+      vkStruct<VkPhysicalDeviceProperties2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2);
+  properties2.pNext = &maintenance3;
+  vkGetPhysicalDeviceProperties2(physical_, &properties2);
+  const VkPhysicalDeviceProperties& properties = properties2.properties;
   limits_ = properties.limits;
+  maxAllocationBytes_ = maintenance3.maxMemoryAllocationSize;
   vkGetPhysicalDeviceMemoryProperties(physical_, &memory_);
 
   const float priority = 1.0f;
@@ -235,12 +246,14 @@ VulkanContext::VulkanContext(const VulkanOptions& options) {
   FXT_VK_CHECK(vkCreateCommandPool(device, &poolInfo, nullptr, &pool));
   commandPool_ = UniqueCommandPool(device, pool);
   pipelineCache_ = std::make_unique<PipelineCache>(device, properties, options.pipelineCacheDir);
+  buffers_ = std::make_unique<BufferPool>(*this, kKeptBufferBytes);
   spdlog::debug("vulkan: {} (validation {})", info_.describe(), validation_ ? "on" : "off");
 }
 
 VulkanContext::~VulkanContext() {
   // Nothing may still run on the device while its objects are destroyed.
   if (device_.get() != VK_NULL_HANDLE) vkDeviceWaitIdle(device_.get());
+  buffers_.reset();
   pipelineCache_.reset();
   commandPool_.reset();
 }
@@ -275,7 +288,8 @@ UniqueCommandBuffer VulkanContext::allocateCommandBuffer() const {
   return {device_.get(), commandPool_.get(), buffer};
 }
 
-void VulkanContext::submitAndWait(VkCommandBuffer commands) const {
+void VulkanContext::submitAndWait(VkCommandBuffer commands,
+                                  const std::function<std::string()>& describeStuck) const {
   auto fenceInfo = vkStruct<VkFenceCreateInfo>(VK_STRUCTURE_TYPE_FENCE_CREATE_INFO);
   VkFence fence = VK_NULL_HANDLE;
   FXT_VK_CHECK(vkCreateFence(device_.get(), &fenceInfo, nullptr, &fence));
@@ -287,9 +301,13 @@ void VulkanContext::submitAndWait(VkCommandBuffer commands) const {
   submit.commandBufferInfoCount = 1;
   submit.pCommandBufferInfos = &commandInfo;
   FXT_VK_CHECK(vkQueueSubmit2(queue_, 1, &submit, fence));
-  // Ten minutes: far beyond any pass at any resolution fxtruth accepts; a hang becomes an error.
-  constexpr std::uint64_t kTimeoutNs = 600ull * 1000 * 1000 * 1000;
-  FXT_VK_CHECK(vkWaitForFences(device_.get(), 1, &fence, VK_TRUE, kTimeoutNs));
+  const auto timeoutNs = static_cast<std::uint64_t>(shaderTimeout_.count() * 1e9);
+  const VkResult r = vkWaitForFences(device_.get(), 1, &fence, VK_TRUE, timeoutNs);
+  if (r == VK_TIMEOUT) {
+    const std::string what = describeStuck ? describeStuck() : "a submission";
+    endForStuckCall(timeoutMessage(what, shaderTimeout_));
+  }
+  check(r, "vkWaitForFences");
 }
 
 }  // namespace fxt::vk

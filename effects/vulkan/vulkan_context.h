@@ -6,12 +6,16 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "effects/vulkan/buffer_pool.h"
 #include "effects/vulkan/device_selection.h"
 #include "effects/vulkan/pipeline_cache.h"
+#include "effects/vulkan/shader_timeout.h"
 #include "effects/vulkan/vk_handle.h"
 
 namespace fxt::vk {
@@ -26,6 +30,9 @@ struct VulkanOptions {
   std::string device;  // "" (lavapipe), an index, or part of a device name: see selectDevice
   Validation validation = Validation::Auto;
   std::filesystem::path pipelineCacheDir = defaultPipelineCacheDir();  // empty: memory only
+  // How long one pipeline creation or one submission may take (shader_timeout.h); unset:
+  // $FXTRUTH_SHADER_TIMEOUT_S, else 60 s.
+  std::optional<double> shaderTimeoutSeconds;
 };
 
 class VulkanContext {
@@ -44,6 +51,9 @@ class VulkanContext {
   [[nodiscard]] const PipelineCache& pipelineCacheFile() const { return *pipelineCache_; }
   [[nodiscard]] const DeviceInfo& info() const { return info_; }
   [[nodiscard]] const VkPhysicalDeviceLimits& limits() const { return limits_; }
+  // The largest single allocation (Vulkan 1.1's maxMemoryAllocationSize).
+  [[nodiscard]] VkDeviceSize maxAllocationBytes() const { return maxAllocationBytes_; }
+  [[nodiscard]] Seconds shaderTimeout() const { return shaderTimeout_; }
   [[nodiscard]] bool validationEnabled() const { return validation_; }
   // Validation-layer errors reported so far (0 when validation is off).
   [[nodiscard]] int validationErrors() const { return messages_->errors.load(); }
@@ -54,8 +64,14 @@ class VulkanContext {
   [[nodiscard]] bool supportsStorageImage(VkFormat format) const;
 
   [[nodiscard]] UniqueCommandBuffer allocateCommandBuffer() const;
-  // Submits one recorded command buffer and blocks until the device has finished it.
-  void submitAndWait(VkCommandBuffer commands) const;
+  // Staging and fill buffers kept between submissions (a cache: logically const).
+  [[nodiscard]] BufferPool& buffers() const { return *buffers_; }
+  // Submits one recorded command buffer and blocks until the device has finished it. If it has
+  // not finished within the shader timeout, the process ends with exit code 2 and the message
+  // "<describeStuck()> did not finish within N s": the device is still using every resource of
+  // the submission, so none of them may be destroyed (shader_timeout.h).
+  void submitAndWait(VkCommandBuffer commands,
+                     const std::function<std::string()>& describeStuck = {}) const;
 
   // What the validation callback records, at an address that stays put for it.
   struct Messages {
@@ -71,12 +87,15 @@ class VulkanContext {
   VkPhysicalDevice physical_ = VK_NULL_HANDLE;
   DeviceInfo info_;
   VkPhysicalDeviceLimits limits_{};
+  VkDeviceSize maxAllocationBytes_ = 0;
+  Seconds shaderTimeout_{};
   VkPhysicalDeviceMemoryProperties memory_{};
   std::uint32_t queueFamily_ = 0;
   UniqueDevice device_;
   VkQueue queue_ = VK_NULL_HANDLE;
   UniqueCommandPool commandPool_;
   std::unique_ptr<PipelineCache> pipelineCache_;
+  std::unique_ptr<BufferPool> buffers_;
 };
 
 }  // namespace fxt::vk

@@ -39,7 +39,7 @@ fxtruth_test(effects_tests
           effects/motion_blur_settings_test.cpp effects/motion_blur_parity_test.cpp
           effects/motion_blur_properties_test.cpp effects/shade_cli_test.cpp
           effects/ao_settings_test.cpp effects/ao_parity_test.cpp effects/ao_properties_test.cpp
-          effects/ao_precision_test.cpp effects/ao_shade_cli_test.cpp
+          effects/ao_precision_test.cpp effects/ao_shade_cli_test.cpp effects/shader_edit_test.cpp
   LIBS fxtruth::effects fxtruth::groundtruth fxtruth::scenes TBB::tbb GTest::gmock)
 target_compile_definitions(effects_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
 add_dependencies(effects_tests fxtruth)

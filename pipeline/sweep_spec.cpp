@@ -142,6 +142,11 @@ SweepSpec parseSweepSpec(const std::string& text, const fs::path& file) {
 }
 
 SweepSpec loadSweepSpec(const fs::path& file) {
+  std::error_code ec;
+  if (fs::exists(file, ec) && !fs::is_regular_file(file, ec)) {
+    throw makeError("{}: not a regular file (a folder, a FIFO or a device): a sweep spec is a JSON file",
+                    file.string());
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) throw makeError("{}: cannot open sweep spec (file not found?)", file.string());
   std::stringstream text;

@@ -121,7 +121,7 @@ TEST_P(ShaderEditTest, EndsAsTheEditSays) {
   const auto out = dir / "out";
   const testing::CommandResult r =
       testing::runFxtruth(dir,
-                          "-q --shaders " + copy.string() + " shade " + e.effect +
+                          "--shaders " + copy.string() + " shade " + e.effect +
                               " cornell-box --resolution 32 18 --runs 1 " + e.args + " -o " +
                               out.string(),
                           env);

@@ -1,64 +1,72 @@
-// AO ground truth: the integrator's rays/s against a bare loop of the same Embree occlusion
-// queries over the same rays (the achievable limit here), single rays vs packets of 8, and
-// the time to reach a per-pixel standard error of 0.005 with Owen-Sobol vs random sampling.
+// AO ground truth: the integrator's rays/s against bare loops of Embree occlusion queries over
+// the same rays (single rays, packets of 8 and of 16: the achievable limit), measured in the
+// same iteration so the machine's load cancels out of the ratio; and the time to reach a
+// per-pixel standard error of 0.005 with Owen-Sobol and random sampling.
 #include <benchmark/benchmark.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <atomic>
 
+#include "core/error.h"
+#include "core/timer.h"
 #include "groundtruth/ao_integrator.h"
-#include "groundtruth/pinhole_camera.h"
-#include "groundtruth/surface.h"
+#include "groundtruth/gbuffer.h"
 #include "scenes/scene_library.h"
 
 namespace fxt {
 namespace {
 
-constexpr int kSamples = 64;
 constexpr double kRadius = 0.25;
+// Every pixel's first round at the default settings: 32 directions for each of 16 replicates.
+constexpr int kSamples = 512;
 
 struct AoFixture {
   Scene scene;
   EmbreeDevice device;
   std::unique_ptr<RayScene> rays;
   AoSettings settings;
-  // The exact rays the integrator traces, recorded once: origin xyz, direction xyz.
-  std::vector<float> recorded;
+  Image gbuffer;  // the primary hits, shared with the integrator as in the pipeline
+  // The exact rays the integrator traces, recorded once: one origin per surface pixel and its
+  // kSamples directions, in the order the integrator traces them.
+  std::vector<float> origins, directions;
 
   AoFixture() : scene(loadScene("suzanne")) {
-    scene.resolution = {640, 360};
+    scene.resolution = {320, 180};
     rays = std::make_unique<RayScene>(scene, device);
     settings.radii = {kRadius};
     settings.minSamples = settings.maxSamples = kSamples;
     settings.targetStderr = 0.0;
+    gbuffer = renderGBuffer(*rays);
     record();
   }
 
   void record() {
-    const PinholeCamera camera(scene, scene.shutter.center);
-    const double tc = scene.shutter.center;
-    for (int y = 0; y < 360; ++y) {
-      for (int x = 0; x < 640; ++x) {
-        const Ray ray = camera.ray(x + 0.5, y + 0.5);
-        const auto hit = rays->intersect(ray.origin, ray.direction, tc);
-        if (!hit) continue;
-        const SurfacePoint s = evaluateSurface(*rays, *hit, ray.origin, ray.direction, tc);
-        const dvec3 o = s.position + s.normal * AmbientOcclusionIntegrator::rayOffset(s.position);
-        (void)estimateAo(settings, AmbientOcclusionIntegrator::pixelSeed(settings.seed, x, y),
-                         basisAround(s.normal),
-                         [&](std::span<const dvec3> dirs, double, std::span<double> out) {
-                           for (std::size_t k = 0; k < dirs.size(); ++k) {
-                             const dvec3 d = dirs[k];
-                             recorded.insert(recorded.end(), {float(o.x), float(o.y), float(o.z),
-                                                              float(d.x), float(d.y), float(d.z)});
-                             out[k] = kInfinity;
-                           }
-                         });
+    AoEstimator estimator(settings);
+    auto depth = gbuffer.channel(gbuffer::kDepth);
+    for (int y = 0; y < scene.resolution.y; ++y) {
+      for (int x = 0; x < scene.resolution.x; ++x) {
+        const std::size_t i = gbuffer.index(x, y);
+        if (!std::isfinite(depth[i])) continue;
+        const dvec3 p(gbuffer.channel(gbuffer::kPosition[0])[i], gbuffer.channel(gbuffer::kPosition[1])[i],
+                      gbuffer.channel(gbuffer::kPosition[2])[i]);
+        const dvec3 n = glm::normalize(dvec3(gbuffer.channel(gbuffer::kNormal[0])[i],
+                                             gbuffer.channel(gbuffer::kNormal[1])[i],
+                                             gbuffer.channel(gbuffer::kNormal[2])[i]));
+        const vec3 o(p + n * AmbientOcclusionIntegrator::rayOffset(p));
+        origins.insert(origins.end(), {o.x, o.y, o.z});
+        (void)estimator.estimate(AmbientOcclusionIntegrator::pixelSeed(settings.seed, x, y),
+                                 glm::mat3(basisAround(n)), [&](const DirectionLanes& d, int count, float* out) {
+                                   for (int k = 0; k < count; ++k) {
+                                     directions.insert(directions.end(), {d.x[k], d.y[k], d.z[k]});
+                                     out[k] = kInfinity;
+                                   }
+                                 });
       }
     }
   }
-  [[nodiscard]] std::size_t rayCount() const { return recorded.size() / 6; }
+  [[nodiscard]] std::size_t points() const { return origins.size() / 3; }
+  [[nodiscard]] std::size_t rayCount() const { return directions.size() / 3; }
 };
 
 AoFixture& fixture() {
@@ -66,82 +74,105 @@ AoFixture& fixture() {
   return f;
 }
 
-void AoIntegratorRays(benchmark::State& state) {
-  AoFixture& f = fixture();
-  const AmbientOcclusionIntegrator ao(*f.rays, f.settings);
-  std::uint64_t rays = 0;
-  for (auto _ : state) rays += ao.render().stats.rays;
-  state.counters["rays/s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
-}
-
-void BareOccluded1(benchmark::State& state) {
-  AoFixture& f = fixture();
+// A bare loop over the recorded rays, `Width` rays of one point to a query (1: rtcOccluded1).
+// Returns the rays blocked (the same count whatever the width: the same rays).
+template <int Width>
+std::size_t bareOccluded(const AoFixture& f) {
   const float time = f.rays->embreeTime(f.scene.shutter.center);
-  const auto n = f.rayCount();
-  for (auto _ : state) {
-    std::atomic<std::size_t> blocked{0};
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
-      std::size_t local = 0;
-      for (std::size_t i = r.begin(); i < r.end(); ++i) {
-        const float* p = &f.recorded[i * 6];
+  std::atomic<std::size_t> blocked{0};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, f.points(), 16), [&](const auto& r) {
+    std::size_t local = 0;
+    for (std::size_t p = r.begin(); p < r.end(); ++p) {
+      const float* o = &f.origins[p * 3];
+      const float* dirs = &f.directions[p * 3 * kSamples];
+      for (int first = 0; first < kSamples; first += Width) {
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
-        RTCRay ray{p[0], p[1], p[2], 0.0f, p[3], p[4], p[5], time, float(kRadius), ~0u, 0, 0};
-        rtcOccluded1(f.rays->handle(), &ctx, &ray);
-        local += ray.tfar < 0.0f;
-      }
-      blocked += local;
-    });
-    benchmark::DoNotOptimize(blocked.load());
-    state.counters["blocked"] = static_cast<double>(blocked.load());
-  }
-  state.counters["rays/s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate);
-}
-
-void BareOccluded8(benchmark::State& state) {
-  // Packets of 8 consecutive rays: 8 directions from the same pixel, the most coherent
-  // grouping AO rays offer.
-  AoFixture& f = fixture();
-  const float time = f.rays->embreeTime(f.scene.shutter.center);
-  const auto n = f.rayCount();
-  for (auto _ : state) {
-    std::atomic<std::size_t> blocked{0};
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n / 8, 512), [&](const auto& r) {
-      std::size_t local = 0;
-      for (std::size_t b = r.begin(); b < r.end(); ++b) {
-        alignas(32) RTCRay8 packet;
-        alignas(32) int valid[8];
-        for (int k = 0; k < 8; ++k) {
-          const float* p = &f.recorded[(b * 8 + static_cast<std::size_t>(k)) * 6];
-          packet.org_x[k] = p[0], packet.org_y[k] = p[1], packet.org_z[k] = p[2];
-          packet.dir_x[k] = p[3], packet.dir_y[k] = p[4], packet.dir_z[k] = p[5];
-          packet.tnear[k] = 0.0f, packet.tfar[k] = float(kRadius), packet.time[k] = time;
-          packet.mask[k] = ~0u, packet.id[k] = 0, packet.flags[k] = 0;
-          valid[k] = -1;
+        if constexpr (Width == 1) {
+          const float* d = dirs + 3 * first;
+          RTCRay ray{o[0], o[1], o[2], 0.0f, d[0], d[1], d[2], time, float(kRadius), ~0u, 0, 0};
+          rtcOccluded1(f.rays->handle(), &ctx, &ray);
+          local += ray.tfar < 0.0f;
+        } else {
+          using Packet = std::conditional_t<Width == 8, RTCRay8, RTCRay16>;
+          alignas(64) Packet packet;
+          alignas(64) int valid[Width];
+          for (int k = 0; k < Width; ++k) {
+            const float* d = dirs + 3 * (first + k);
+            packet.org_x[k] = o[0], packet.org_y[k] = o[1], packet.org_z[k] = o[2];
+            packet.dir_x[k] = d[0], packet.dir_y[k] = d[1], packet.dir_z[k] = d[2];
+            packet.tnear[k] = 0.0f, packet.tfar[k] = float(kRadius), packet.time[k] = time;
+            packet.mask[k] = ~0u, packet.id[k] = 0, packet.flags[k] = 0;
+            valid[k] = -1;
+          }
+          if constexpr (Width == 8) {
+            rtcOccluded8(valid, f.rays->handle(), &ctx, &packet);
+          } else {
+            rtcOccluded16(valid, f.rays->handle(), &ctx, &packet);
+          }
+          for (int k = 0; k < Width; ++k) local += packet.tfar[k] < 0.0f;
         }
-        RTCIntersectContext ctx;
-        rtcInitIntersectContext(&ctx);
-        rtcOccluded8(valid, f.rays->handle(), &ctx, &packet);
-        for (int k = 0; k < 8; ++k) local += packet.tfar[k] < 0.0f;
       }
-      blocked += local;
-    });
-    benchmark::DoNotOptimize(blocked.load());
-    state.counters["blocked"] = static_cast<double>(blocked.load());
+    }
+    blocked += local;
+  });
+  return blocked.load();
+}
+
+// One iteration runs the integrator (rendering from the G-buffer, as the pipeline does) and
+// the bare loops back to back over the same rays; the ratio to the best bare loop is taken
+// per iteration, so load from other work on the machine shifts both alike.
+void AoRaysVsBare(benchmark::State& state) {
+  AoFixture& f = fixture();
+  const int width = static_cast<int>(state.range(0));
+  const AmbientOcclusionIntegrator ao(*f.rays, f.settings, width);
+  const double n = static_cast<double>(f.rayCount());
+  double integrator = 0, bare1 = 0, bare8 = 0, bare16 = 0, ratio = 0;
+  std::size_t blocked8 = 0, blocked16 = 0;
+  for (auto _ : state) {
+    Stopwatch w;
+    const AoResult result = ao.render(f.gbuffer);
+    const double ti = w.seconds();
+    FXT_CHECK_EQ(static_cast<double>(result.stats.rays), n);
+    w.restart();
+    blocked8 = bareOccluded<8>(f);
+    const double t8 = w.seconds();
+    w.restart();
+    blocked16 = bareOccluded<16>(f);
+    const double t16 = w.seconds();
+    integrator += n / ti, bare8 += n / t8, bare16 += n / t16;
+    ratio += (n / ti) / std::max(n / t8, n / t16);
   }
-  state.counters["rays/s"] = benchmark::Counter(static_cast<double>(n / 8 * 8), benchmark::Counter::kIsIterationInvariantRate);
+  if (state.range(1)) {  // single rays too (slow: once)
+    Stopwatch w;
+    FXT_CHECK_EQ(bareOccluded<1>(f), blocked16);
+    bare1 = n / w.seconds();
+  }
+  FXT_CHECK_EQ(blocked8, blocked16);
+  const double it = static_cast<double>(state.iterations());
+  state.counters["integrator_rays/s"] = integrator / it;
+  state.counters["bare8_rays/s"] = bare8 / it;
+  state.counters["bare16_rays/s"] = bare16 / it;
+  if (bare1 > 0) state.counters["bare1_rays/s"] = bare1;
+  state.counters["integrator/best_bare"] = ratio / it;
+  state.counters["rays"] = n;
+  state.counters["packet_width"] = width == 0 ? (f.rays->native16() ? 16 : 8) : width;
 }
 
 void AoToStderr(benchmark::State& state, AoSampler sampler) {
-  AoFixture& f = fixture();
+  Scene scene = loadScene("suzanne");
+  scene.resolution = {640, 360};
+  EmbreeDevice device;
+  const RayScene rays(scene, device);
+  const Image gbuffer = renderGBuffer(rays);
   AoSettings s;
   s.radii = {kRadius};
   s.sampler = sampler;
   s.targetStderr = 0.005;
   s.maxSamples = 1 << 16;
-  const AmbientOcclusionIntegrator ao(*f.rays, s);
+  const AmbientOcclusionIntegrator ao(rays, s);
   AoResult result;
-  for (auto _ : state) result = ao.render();
+  for (auto _ : state) result = ao.render(gbuffer);
   auto se = result.images[0].channel(aochannel::kStderr);
   auto ns = result.images[0].channel(aochannel::kSamples);
   double worst = 0.0, samples = 0.0;
@@ -153,13 +184,13 @@ void AoToStderr(benchmark::State& state, AoSampler sampler) {
     ++pixels;
   }
   state.counters["rays"] = static_cast<double>(result.stats.rays);
+  state.counters["rays/s"] = static_cast<double>(result.stats.rays) / result.stats.seconds;
   state.counters["mean_spp"] = samples / pixels;
   state.counters["max_stderr"] = worst;
 }
 
-BENCHMARK(AoIntegratorRays)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BareOccluded1)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BareOccluded8)->Unit(benchmark::kMillisecond)->UseRealTime();
+// (packet width: 0 = native, 8, 16; single-ray loop too)
+BENCHMARK(AoRaysVsBare)->Args({0, 1})->Args({8, 0})->Args({16, 0})->Unit(benchmark::kSecond)->UseRealTime()->Iterations(3);
 BENCHMARK_CAPTURE(AoToStderr, owen_sobol, AoSampler::OwenSobol)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(AoToStderr, random, AoSampler::Random)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 

@@ -12,5 +12,7 @@ target_include_directories(fxtruth_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fxtruth_core
   PUBLIC glm::glm fmt::fmt spdlog::spdlog
   PRIVATE OpenImageIO::OpenImageIO fxtruth_warnings)
+# The 16-lane sampling loops (sampling.cpp) vectorize only without errno on sqrt.
+set_source_files_properties(sampling.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_compile_definitions(fxtruth_core PUBLIC GLM_ENABLE_EXPERIMENTAL
                            FXTRUTH_VERSION="${PROJECT_VERSION}")

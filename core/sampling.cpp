@@ -1,6 +1,8 @@
 #include "core/sampling.h"
 
 #include <array>
+#include <bit>
+#include <cstring>
 
 #include "core/error.h"
 
@@ -170,6 +172,197 @@ glm::dmat3 basisAround(const dvec3& n) {
   const dvec3 t(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x);
   const dvec3 bt(b, sign + n.y * n.y * a, -n.y);
   return {t, bt, n};
+}
+
+}  // namespace fxt
+
+// ---- 16 lanes at once ----------------------------------------------------------------------
+//
+// The same integer arithmetic as the scalar functions, on GCC vector types (lowered to
+// whatever the clone's instruction set has: one AVX-512 register, two AVX2 ones, four SSE2
+// ones). Bit reversal uses shifts and masks here instead of the scalar byte tables, so it
+// vectorizes; both are exact, so the bits agree. The float loops vectorize because this file
+// is built with -fno-math-errno (core/CMakeLists.txt): sqrt of values known to be >= 0.
+// The helpers below are always inlined into the clones, so the vector ABI note does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+namespace fxt {
+
+namespace {
+
+using U32x16 = std::uint32_t __attribute__((vector_size(64)));
+
+#define FXT_LANES_INLINE [[gnu::always_inline]] inline
+
+FXT_LANES_INLINE U32x16 loadLanes(const std::uint32_t* p) {
+  U32x16 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+FXT_LANES_INLINE void storeLanes(std::uint32_t* p, const U32x16& v) { std::memcpy(p, &v, sizeof v); }
+
+FXT_LANES_INLINE U32x16 hash32Lanes(const U32x16& in) {
+  U32x16 x = in;
+  x ^= x >> 16;
+  x *= 0x7feb352du;
+  x ^= x >> 15;
+  x *= 0x846ca68bu;
+  x ^= x >> 16;
+  return x;
+}
+
+FXT_LANES_INLINE U32x16 hashCombineLanes(const U32x16& seed, const U32x16& value) {
+  return hash32Lanes(seed ^ (value + 0x9e3779b9u + (seed << 6) + (seed >> 2)));
+}
+
+FXT_LANES_INLINE U32x16 reverseBitsLanes(const U32x16& in) {
+  U32x16 x = in;
+  x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+  x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+  x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
+  x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
+  return (x >> 16) | (x << 16);
+}
+
+FXT_LANES_INLINE U32x16 laineKarrasLanes(const U32x16& in, const U32x16& seed) {
+  U32x16 x = in;
+  x ^= x * 0x3d20adeau;
+  x += seed;
+  x *= (seed >> 16) | 1u;
+  x ^= x * 0x05526c56u;
+  x ^= x * 0x53a22864u;
+  return x;
+}
+
+FXT_LANES_INLINE U32x16 owenScrambleLanes(const U32x16& bits, const U32x16& seed) {
+  return reverseBitsLanes(laineKarrasLanes(reverseBitsLanes(bits), seed));
+}
+
+// Sobol dimension 1 before its final bit reversal. Its direction numbers (polynomial x + 1)
+// are v_i = v_{i-1} ^ (v_{i-1} >> 1), i.e. (1 + t)^i with bit 31 - j holding t^j, so the point
+// of index x is reverse(x(1 + t)): the index's bits as a polynomial over GF(2), shifted by one.
+// Since (1 + t)^(2^k) = 1 + t^(2^k), that shift is five steps, each adding the upper half of
+// every block of 2^(k+1) coefficients into its lower half.
+FXT_LANES_INLINE U32x16 sobolDim1Reversed(const U32x16& index) {
+  U32x16 x = index;
+  x ^= (x >> 1) & 0x55555555u;
+  x ^= (x >> 2) & 0x33333333u;
+  x ^= (x >> 4) & 0x0f0f0f0fu;
+  x ^= (x >> 8) & 0x00ff00ffu;
+  x ^= (x >> 16) & 0x0000ffffu;
+  return x;
+}
+
+FXT_LANES_INLINE void owenSobol2Lanes(const U32x16& seed, const U32x16& index, SampleBits& out) {
+  const U32x16 shuffled = owenScrambleLanes(index, seed);
+  // owenScramble(bits, s) = reverse(laineKarras(reverse(bits), s)), and both dimensions end
+  // in a bit reversal (dimension 0 is the van der Corput sequence: sobolBits(x, 0) =
+  // reverse(x)), so the two reversals in a row cancel.
+  const U32x16 seed0 = hashCombineLanes(seed, U32x16{} + 1u);
+  const U32x16 seed1 = hashCombineLanes(seed, U32x16{} + 2u);
+  storeLanes(out.u[0], reverseBitsLanes(laineKarrasLanes(shuffled, seed0)));
+  storeLanes(out.u[1], reverseBitsLanes(laineKarrasLanes(sobolDim1Reversed(shuffled), seed1)));
+}
+
+FXT_LANES_INLINE void random2Lanes(const U32x16& seed, const U32x16& index, SampleBits& out) {
+  const U32x16 h = hashCombineLanes(seed, index);
+  for (std::uint32_t dim = 0; dim < 2; ++dim) {
+    storeLanes(out.u[dim], hash32Lanes(hashCombineLanes(h, U32x16{} + dim) ^ 0xa511e9b3u));
+  }
+}
+
+constexpr U32x16 kIota = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+
+}  // namespace
+
+__attribute__((target_clones("default", "avx2", "avx512f")))
+void owenSobol2(const SampleLanes& lanes, SampleBits& out) {
+  owenSobol2Lanes(loadLanes(lanes.seed), loadLanes(lanes.index), out);
+}
+
+__attribute__((target_clones("default", "avx2", "avx512f")))
+void owenSobol2(std::uint32_t seed, std::uint32_t first, SampleBits& out) {
+  owenSobol2Lanes(U32x16{} + seed, kIota + first, out);
+}
+
+__attribute__((target_clones("default", "avx2", "avx512f")))
+void random2(const SampleLanes& lanes, SampleBits& out) {
+  random2Lanes(loadLanes(lanes.seed), loadLanes(lanes.index), out);
+}
+
+__attribute__((target_clones("default", "avx2", "avx512f")))
+void random2(std::uint32_t seed, std::uint32_t first, SampleBits& out) {
+  random2Lanes(U32x16{} + seed, kIota + first, out);
+}
+
+namespace {
+
+constexpr float kHalfPiF = 1.57079632679489661923f;
+
+// A 32-bit fraction as a float, rounded once: through int (AVX2 converts signed ints only),
+// the dropped low bit added back (it matters where the fraction is tiny).
+FXT_LANES_INLINE float toUnitFloat(std::uint32_t bits) {
+  return static_cast<float>(static_cast<std::int32_t>(bits >> 1)) * 0x1p-31f +
+         static_cast<float>(static_cast<std::int32_t>(bits & 1u)) * 0x1p-32f;
+}
+
+// sin and cos of t in [0, pi/2) by their Taylor series to t^11 and t^12: both truncation
+// errors are under 1e-7 there, below float rounding. (A loop of libm calls would not
+// vectorize; this does.)
+FXT_LANES_INLINE void sinCosQuarter(float t, float& s, float& c) {
+  const float t2 = t * t;
+  s = t * (1.0f + t2 * (-1.0f / 6 + t2 * (1.0f / 120 + t2 * (-1.0f / 5040 + t2 * (1.0f / 362880 + t2 * (-1.0f / 39916800))))));
+  c = 1.0f + t2 * (-0.5f + t2 * (1.0f / 24 + t2 * (-1.0f / 720 + t2 * (1.0f / 40320 + t2 * (-1.0f / 3628800 + t2 * (1.0f / 479001600))))));
+}
+
+// The unit circle at angle 2 pi u for a 32-bit fraction u: the top two bits q pick the
+// quadrant, the rest is the angle t within it. Turning (cos t, sin t) by q quarter turns swaps
+// the pair when q is odd and flips signs; done on the bits, so the loop has no branches.
+FXT_LANES_INLINE void unitCircleBits(std::uint32_t u, float& x, float& y) {
+  const std::uint32_t q = u >> 30;
+  float s, c;
+  sinCosQuarter(toUnitFloat(u << 2) * kHalfPiF, s, c);
+  const std::uint32_t odd = 0u - (q & 1u);
+  const std::uint32_t sb = std::bit_cast<std::uint32_t>(s), cb = std::bit_cast<std::uint32_t>(c);
+  x = std::bit_cast<float>(((sb & odd) | (cb & ~odd)) ^ (((q ^ (q >> 1)) & 1u) << 31));
+  y = std::bit_cast<float>(((cb & odd) | (sb & ~odd)) ^ ((q >> 1) << 31));
+}
+
+template <HemisphereMap kMap>
+FXT_LANES_INLINE void mapLanes(const SampleBits& points, float* lx, float* ly, float* lz) {
+  for (int l = 0; l < kSampleLanes; ++l) {
+    // u and 1 - u, each from the bits (1 - u from the complement: no cancellation near 1).
+    const std::uint32_t bits = points.u[0][l];
+    const float u = toUnitFloat(bits);
+    const float oneMinusU = toUnitFloat(~bits) + 0x1p-32f;  // (~bits + 1) 2^-32
+    // Cosine (Malley): uniform on the disk, lifted. Uniform: z uniform (Archimedes).
+    const float r = kMap == HemisphereMap::Cosine ? std::sqrt(u) : std::sqrt(oneMinusU * (1.0f + u));
+    const float z = kMap == HemisphereMap::Cosine ? std::sqrt(oneMinusU) : u;
+    float cx, cy;
+    unitCircleBits(points.u[1][l], cx, cy);
+    lx[l] = r * cx;
+    ly[l] = r * cy;
+    lz[l] = z;
+  }
+}
+
+}  // namespace
+
+__attribute__((target_clones("default", "avx2", "avx512f")))
+void hemisphereDirections(HemisphereMap map, const SampleBits& points, const glm::mat3& basis,
+                          DirectionLanes& out) {
+  alignas(64) float lx[kSampleLanes], ly[kSampleLanes], lz[kSampleLanes];
+  if (map == HemisphereMap::Cosine) {
+    mapLanes<HemisphereMap::Cosine>(points, lx, ly, lz);
+  } else {
+    mapLanes<HemisphereMap::Uniform>(points, lx, ly, lz);
+  }
+  const glm::mat3 m = basis;  // a local copy: `out` cannot alias it
+  for (int l = 0; l < kSampleLanes; ++l) {
+    out.x[l] = m[0][0] * lx[l] + m[1][0] * ly[l] + m[2][0] * lz[l];
+    out.y[l] = m[0][1] * lx[l] + m[1][1] * ly[l] + m[2][1] * lz[l];
+    out.z[l] = m[0][2] * lx[l] + m[1][2] * ly[l] + m[2][2] * lz[l];
+  }
 }
 
 }  // namespace fxt

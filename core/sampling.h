@@ -1,6 +1,7 @@
 // Sample sequences for the ground-truth estimators: Owen-scrambled Sobol points (hash-based
 // nested uniform scrambling, Burley 2020, "Practical Hash-based Owen Scrambling", JCGT 9(4)),
-// independent uniform random numbers as the baseline, and hashing to decorrelate pixels.
+// independent uniform random numbers as the baseline, and hashing to decorrelate pixels; one
+// sample at a time, or 16 lanes at once for the estimators' hot loops (bit-identical).
 #pragma once
 
 #include <cstdint>
@@ -61,5 +62,37 @@ dvec3 uniformHemisphere(dvec2 u);
 // An orthonormal basis with `n` as its z axis (Duff et al. 2017, "Building an Orthonormal
 // Basis, Revisited"): columns are t, b, n.
 glm::dmat3 basisAround(const dvec3& n);
+
+// 16 samples at once, each lane its own sequence (seed) and sample index, so one batch can
+// span several replicates of a point. The batch functions are compiled for AVX-512, AVX2 and
+// plain x86-64 and picked at run time; the integer results are those of the scalar classes
+// above, bit for bit.
+inline constexpr int kSampleLanes = 16;
+struct SampleLanes {
+  alignas(64) std::uint32_t seed[kSampleLanes];   // the lane's sequence seed
+  alignas(64) std::uint32_t index[kSampleLanes];  // the lane's sample index
+};
+// Dimensions 0 and 1 as 32-bit fractions (u = bits * 2^-32): bits[0][l] * 2^-32 is
+// OwenSobolSequence(seed[l]).sample(index[l], 0), and likewise RandomSequence.
+struct SampleBits {
+  alignas(64) std::uint32_t u[2][kSampleLanes];
+};
+void owenSobol2(const SampleLanes& lanes, SampleBits& out);
+void random2(const SampleLanes& lanes, SampleBits& out);
+// The same for the 16 consecutive samples [first, first + 16) of one sequence: no per-lane
+// input to write and read back, the estimators' common case.
+void owenSobol2(std::uint32_t seed, std::uint32_t first, SampleBits& out);
+void random2(std::uint32_t seed, std::uint32_t first, SampleBits& out);
+
+enum class HemisphereMap { Cosine, Uniform };  // cosineHemisphere / uniformHemisphere
+// Unit directions, in float, of the lanes' points mapped to the hemisphere and turned into the
+// frame `basis` (columns t, b, n: basisAround's). Within 3e-7 of the scalar maps in double.
+struct DirectionLanes {
+  alignas(64) float x[kSampleLanes];
+  alignas(64) float y[kSampleLanes];
+  alignas(64) float z[kSampleLanes];
+};
+void hemisphereDirections(HemisphereMap map, const SampleBits& points, const glm::mat3& basis,
+                          DirectionLanes& out);
 
 }  // namespace fxt

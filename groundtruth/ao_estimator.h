@@ -1,25 +1,26 @@
 // The per-point AO estimator shared by the ray-traced truth and the height-field reference:
 // directions from the chosen sampler around the normal, one hit distance per direction (to
 // the largest radius, so every smaller radius is answered from the same rays), replicates of
-// independent scrambles for an honest standard error, and adaptive doubling of the sample
-// count until the standard error reaches the target.
+// independent scrambles for the standard error, and adaptive doubling of the sample count
+// until the standard error reaches the target, by the cross-fitted rule of stopping_rule.h
+// (derived and measured in docs/ground-truth-statistics.md).
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <span>
 #include <vector>
 
 #include "core/math.h"
 #include "core/sampling.h"
 #include "groundtruth/ao_settings.h"
+#include "groundtruth/stopping_rule.h"
 
 namespace fxt {
 
 struct AoEstimate {
   std::vector<double> visibility;  // per radius, in [0, 1]
-  std::vector<double> stderr;      // per radius: standard error of `visibility`, >= sqrt(.5)/samples
+  std::vector<double> stderr;      // per radius: standard error of `visibility`, >= the resolution floor
   int samples = 0;                 // directions per radius (all radii share them)
 };
 
@@ -29,77 +30,151 @@ inline double aoContribution(AoWeighting weighting, double d, double r) {
   return d >= r ? 1.0 : 0.0;
 }
 
-// `hitDistances(directions, maxDistance, distances)` fills, for each unit direction, the
-// distance of the first hit, or +inf if there is none within maxDistance. It gets a whole
-// round of directions at once, so a ray tracer can trace them as packets. `basis` has the
-// normal as z.
-template <typename HitDistances>
-AoEstimate estimateAo(const AoSettings& s, std::uint32_t pointSeed, const glm::dmat3& basis,
-                      HitDistances&& hitDistances) {
-  const auto radii = s.radii.size();
-  const auto replicates = static_cast<std::size_t>(s.replicates);
-  const double rmax = *std::max_element(s.radii.begin(), s.radii.end());
-  const bool cosine = s.weighting != AoWeighting::Uniform;
-  std::vector<double> sums(replicates * radii, 0.0);
-  std::vector<dvec3> directions;
-  std::vector<double> distances;
-  AoEstimate e;
-  e.visibility.assign(radii, 0.0);
-  e.stderr.assign(radii, 0.0);
+// One estimator per thread: it keeps its scratch between points, so estimating allocates
+// nothing once the first point has sized it.
+class AoEstimator {
+ public:
+  explicit AoEstimator(AoSettings settings)
+      : s_(validated(std::move(settings))),
+        stopping_(s_.replicates, static_cast<int>(s_.radii.size()), s_.targetStderr) {
+    rmax_ = static_cast<float>(*std::max_element(s_.radii.begin(), s_.radii.end()));
+    map_ = s_.weighting == AoWeighting::Uniform ? HemisphereMap::Uniform : HemisphereMap::Cosine;
+    hardOneRadius_ = s_.radii.size() == 1 && s_.weighting != AoWeighting::Obscurance;
+    seeds_.resize(static_cast<std::size_t>(s_.replicates));
+    sums_.resize(static_cast<std::size_t>(s_.replicates) * s_.radii.size());
+    ranges_.assign(s_.radii.size(), 1.0);  // every contribution is in [0, 1]
+  }
 
-  const int perReplicateMax = std::max(1, s.maxSamples / s.replicates);
-  int done = 0;
-  int target = std::min(perReplicateMax, (s.minSamples + s.replicates - 1) / s.replicates);
-  while (true) {
-    // One round: samples [done, target) of every replicate, replicate-major.
-    const auto perReplicate = static_cast<std::size_t>(target - done);
-    directions.clear();
-    for (std::size_t k = 0; k < replicates; ++k) {
-      const std::uint32_t seed = hashCombine(pointSeed, static_cast<std::uint32_t>(k));
-      const OwenSobolSequence sobol(seed);
-      const RandomSequence random(seed);
-      for (int i = done; i < target; ++i) {
-        const auto index = static_cast<std::uint32_t>(i);
-        const dvec2 u = s.sampler == AoSampler::OwenSobol ? sobol.sample2(index) : random.sample2(index);
-        directions.push_back(basis * (cosine ? cosineHemisphere(u) : uniformHemisphere(u)));
-      }
-    }
-    distances.assign(directions.size(), 0.0);
-    hitDistances(std::span<const dvec3>(directions), rmax, std::span<double>(distances));
-    for (std::size_t k = 0; k < replicates; ++k) {
-      for (std::size_t i = 0; i < perReplicate; ++i) {
-        const double d = distances[k * perReplicate + i];
-        for (std::size_t j = 0; j < radii; ++j) {
-          sums[k * radii + j] += aoContribution(s.weighting, d, s.radii[j]);
+  [[nodiscard]] const AoSettings& settings() const { return s_; }
+  // The farthest distance that matters (the largest radius): where a tracer may stop.
+  [[nodiscard]] float maxDistance() const { return rmax_; }
+  // Whether only "hit within the radius or not" matters: one radius, hard cutoff.
+  [[nodiscard]] bool occlusionOnly() const { return hardOneRadius_; }
+
+  // `hitDistances(directions, count, distances)` fills distances[0, count) with the first hit
+  // along each unit direction of lanes [0, count), or +inf if none is within maxDistance()
+  // (occlusionOnly(): any value below it for a hit). `basis` has the normal as its z column.
+  template <typename HitDistances>
+  void estimate(std::uint32_t pointSeed, const glm::mat3& basis, HitDistances&& hitDistances,
+                AoEstimate& e) {
+    const auto K = static_cast<std::size_t>(s_.replicates);
+    const std::size_t R = s_.radii.size();
+    for (std::size_t k = 0; k < K; ++k) seeds_[k] = hashCombine(pointSeed, static_cast<std::uint32_t>(k));
+    std::fill(sums_.begin(), sums_.end(), 0.0);
+    stopping_.start();
+    e.visibility.assign(R, 0.0);
+    e.stderr.assign(R, 0.0);
+
+    const int perReplicateMax = std::max(1, s_.maxSamples / s_.replicates);
+    int done = 0;
+    int target = std::min(perReplicateMax, (s_.minSamples + s_.replicates - 1) / s_.replicates);
+    while (true) {
+      // One round: samples [done, target) of every replicate, 16 to a batch. When the round
+      // is a multiple of 16 per replicate (always, from the default 32), each batch is 16
+      // consecutive samples of one replicate; else lanes are packed replicate-major and a
+      // batch may span replicates (each lane carries its own sequence). The samples are the
+      // same either way.
+      if ((target - done) % kSampleLanes == 0) {
+        for (std::size_t k = 0; k < K; ++k) {
+          for (int i = done; i < target; i += kSampleLanes) {
+            if (s_.sampler == AoSampler::OwenSobol) {
+              owenSobol2(seeds_[k], static_cast<std::uint32_t>(i), bits_);
+            } else {
+              random2(seeds_[k], static_cast<std::uint32_t>(i), bits_);
+            }
+            std::fill(owner_, owner_ + kSampleLanes, static_cast<int>(k));
+            traceBatch(kSampleLanes, true, basis, hitDistances);
+          }
+        }
+      } else {
+        int lane = 0;
+        for (std::size_t k = 0; k < K; ++k) {
+          for (int i = done; i < target; ++i) {
+            lanes_.seed[lane] = seeds_[k];
+            lanes_.index[lane] = static_cast<std::uint32_t>(i);
+            owner_[lane] = static_cast<int>(k);
+            if (++lane == kSampleLanes) {
+              sampleLanes();
+              traceBatch(lane, false, basis, hitDistances);
+              lane = 0;
+            }
+          }
+        }
+        if (lane > 0) {
+          sampleLanes();
+          traceBatch(lane, false, basis, hitDistances);
         }
       }
+      done = target;
+
+      const bool last = done >= perReplicateMax;
+      if (stopping_.round(done, sums_, ranges_, last)) break;
+      target = std::min(perReplicateMax, 2 * done);
     }
-    done = target;
-    // Replicates that all saw the same thing (no hit anywhere) have zero spread, yet a 0.2%
-    // occluded cone is missed by 64 samples most of the time. The error is never claimed
-    // below the Jeffreys-posterior spread of an event not seen in n trials, sqrt(0.5) / n.
-    const double resolution = std::sqrt(0.5) / (static_cast<double>(done) * s.replicates);
-    double worst = 0.0;
-    for (std::size_t j = 0; j < radii; ++j) {
-      // Replicate means are independent, identically distributed estimates of V.
-      double mean = 0.0;
-      for (std::size_t k = 0; k < replicates; ++k) mean += sums[k * radii + j] / done;
-      mean /= static_cast<double>(replicates);
-      double var = 0.0;
-      for (std::size_t k = 0; k < replicates; ++k) {
-        const double dm = sums[k * radii + j] / done - mean;
-        var += dm * dm;
-      }
-      var /= static_cast<double>(replicates - 1);
-      e.visibility[j] = std::clamp(mean, 0.0, 1.0);
-      e.stderr[j] = std::max(std::sqrt(var / static_cast<double>(replicates)), resolution);
-      worst = std::max(worst, e.stderr[j]);
+    for (std::size_t j = 0; j < R; ++j) {
+      e.visibility[j] = std::clamp(stopping_.value(static_cast<int>(j)), 0.0, 1.0);
+      e.stderr[j] = stopping_.stderr(static_cast<int>(j));
     }
-    if ((s.targetStderr > 0.0 && worst <= s.targetStderr) || done >= perReplicateMax) break;
-    target = std::min(perReplicateMax, 2 * done);
+    e.samples = done * s_.replicates;
   }
-  e.samples = done * s.replicates;
-  return e;
-}
+
+  template <typename HitDistances>
+  [[nodiscard]] AoEstimate estimate(std::uint32_t pointSeed, const glm::mat3& basis,
+                                    HitDistances&& hitDistances) {
+    AoEstimate e;
+    estimate(pointSeed, basis, hitDistances, e);
+    return e;
+  }
+
+ private:
+  static AoSettings validated(AoSettings s) {
+    s.validate();
+    return s;
+  }
+
+  void sampleLanes() {
+    if (s_.sampler == AoSampler::OwenSobol) {
+      owenSobol2(lanes_, bits_);
+    } else {
+      random2(lanes_, bits_);
+    }
+  }
+
+  // bits_ holds the batch's points and owner_ their replicates (all one if `oneReplicate`).
+  template <typename HitDistances>
+  void traceBatch(int count, bool oneReplicate, const glm::mat3& basis, HitDistances& hitDistances) {
+    hemisphereDirections(map_, bits_, basis, directions_);
+    hitDistances(static_cast<const DirectionLanes&>(directions_), count, distances_);
+    if (hardOneRadius_) {
+      if (oneReplicate) {
+        int open = 0;
+        for (int l = 0; l < kSampleLanes; ++l) open += distances_[l] >= rmax_ ? 1 : 0;
+        sums_[static_cast<std::size_t>(owner_[0])] += open;
+        return;
+      }
+      for (int l = 0; l < count; ++l) sums_[static_cast<std::size_t>(owner_[l])] += distances_[l] >= rmax_ ? 1.0 : 0.0;
+      return;
+    }
+    const std::size_t R = s_.radii.size();
+    for (int l = 0; l < count; ++l) {
+      double* sums = &sums_[static_cast<std::size_t>(owner_[l]) * R];
+      for (std::size_t j = 0; j < R; ++j) sums[j] += aoContribution(s_.weighting, distances_[l], s_.radii[j]);
+    }
+  }
+
+  AoSettings s_;
+  float rmax_ = 0.0f;
+  HemisphereMap map_ = HemisphereMap::Cosine;
+  bool hardOneRadius_ = false;
+  std::vector<std::uint32_t> seeds_;  // per replicate
+  std::vector<double> sums_;          // per replicate and radius
+  std::vector<double> ranges_;
+  CrossFitStopping stopping_;
+  SampleLanes lanes_{};
+  int owner_[kSampleLanes] = {};      // the replicate of each lane
+  SampleBits bits_{};
+  DirectionLanes directions_{};
+  alignas(64) float distances_[kSampleLanes] = {};
+};
 
 }  // namespace fxt

@@ -1,6 +1,7 @@
 // Ray-traced ambient occlusion at the G-buffer's hit points (DESIGN.md's V_r): the estimator
-// of ao_estimator.h fed by Embree rays, in parallel over image tiles. Output images carry
-// ao.V, ao.stderr and ao.samples; sky pixels have no value (NaN, with ao.samples = 0).
+// of ao_estimator.h fed by Embree packets of one point's rays, in parallel over image tiles.
+// Output images carry ao.V, ao.stderr and ao.samples; sky pixels have no value (NaN, with
+// ao.samples = 0).
 #pragma once
 
 #include <cstdint>
@@ -30,13 +31,18 @@ struct AoResult {
 
 class AmbientOcclusionIntegrator {
  public:
-  AmbientOcclusionIntegrator(const RayScene& rays, AoSettings settings);
+  // `packetWidth`: Embree packets of 8 or 16 rays; 0 picks 16 where the CPU has them natively
+  // (measured faster there: bench/README.md). Results do not depend on it.
+  AmbientOcclusionIntegrator(const RayScene& rays, AoSettings settings, int packetWidth = 0);
 
   // V at one surface point; `normal` is unit and faces the side the rays leave from.
   [[nodiscard]] AoEstimate estimate(const dvec3& position, const dvec3& normal,
                                     std::uint32_t pointSeed, std::uint64_t* rays = nullptr) const;
-  // Every pixel of the scene's image: the same primary hits as the G-buffer, recomputed in
-  // double. Bit-identical for any thread count.
+  // Every pixel of the scene's image, at the hit points of `gbuffer` (renderGBuffer of the
+  // same RayScene: its positions and normals; sky where its depth is infinite), so the
+  // primary rays are not traced twice. Bit-identical for any thread count.
+  [[nodiscard]] AoResult render(const Image& gbuffer) const;
+  // The same, rendering the G-buffer first.
   [[nodiscard]] AoResult render() const;
 
   // The ray origin offset along the normal: grows with the coordinates' magnitude, since a
@@ -48,7 +54,8 @@ class AmbientOcclusionIntegrator {
  private:
   const RayScene& rays_;
   AoSettings settings_;
-  bool occlusionOnly_;  // one radius, hard cutoff: rtcOccluded1 answers it
+  bool occlusionOnly_;  // one radius, hard cutoff: rtcOccluded answers it
+  int packetWidth_;
 };
 
 }  // namespace fxt

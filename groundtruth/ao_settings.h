@@ -29,9 +29,14 @@ struct AoSettings {
   std::vector<double> radii{0.5};  // world units, each in (0, 1e6]; one trace serves all
   AoWeighting weighting = AoWeighting::Cosine;
   AoSampler sampler = AoSampler::OwenSobol;
-  int replicates = 16;          // independent scrambles per pixel, [2, 256]: the stderr's source
-  int minSamples = 64;          // per pixel, [replicates, maxSamples]
-  int maxSamples = 4096;        // per pixel, [minSamples, 2^24]
+  // Independent scrambles per pixel, [2, 256] ([4, 256] with a target: the stopping rule
+  // splits them in two halves): the standard error's source.
+  int replicates = 16;
+  // Per pixel, >= replicates: the first round, before the first stopping check (capped by
+  // maxSamples). 512 (32 per replicate): with fewer, replicates pinned by stratification stop
+  // pixels early and bias V by up to 15% of a 0.01 target (docs/ground-truth-statistics.md).
+  int minSamples = 64;
+  int maxSamples = 4096;        // per pixel, [replicates, 2^24]
   double targetStderr = 0.005;  // per-pixel standard error of V to stop at, [0, 1); 0: run to max
   std::uint32_t seed = 0;
 

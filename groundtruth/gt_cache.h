@@ -13,7 +13,7 @@
 namespace fxt {
 
 // Bumped whenever ground-truth code changes the numbers it produces.
-inline constexpr const char* kGroundTruthVersion = "gt-3";
+inline constexpr const char* kGroundTruthVersion = "gt-4";
 
 class GroundTruthCache {
  public:

@@ -60,22 +60,30 @@ double HeightFieldAo::hitDistance(const dvec3& origin, const dvec3& direction, d
 }
 
 AoEstimate HeightFieldAo::estimate(int x, int y, std::uint64_t* steps) const {
+  AoEstimator estimator(settings_);
+  AoEstimate e;
+  estimate(estimator, x, y, e, steps);
+  return e;
+}
+
+void HeightFieldAo::estimate(AoEstimator& estimator, int x, int y, AoEstimate& e, std::uint64_t* steps) const {
   const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) +
                         static_cast<std::size_t>(x);
   FXT_CHECK(std::isfinite(depth_[i]));
   const dvec3 p(position_[0][i], position_[1][i], position_[2][i]);
   const dvec3 n = glm::normalize(dvec3(normal_[0][i], normal_[1][i], normal_[2][i]));
   const dvec3 origin = p + n * AmbientOcclusionIntegrator::rayOffset(p);
+  const double rmax = estimator.maxDistance();
   std::uint64_t local = 0;
-  AoEstimate e = estimateAo(settings_, AmbientOcclusionIntegrator::pixelSeed(settings_.seed, x, y),
-                            basisAround(n),
-                            [&](std::span<const dvec3> directions, double rmax, std::span<double> out) {
-                              for (std::size_t k = 0; k < directions.size(); ++k) {
-                                out[k] = hitDistance(origin, directions[k], rmax, static_cast<int>(i), local);
-                              }
-                            });
+  estimator.estimate(AmbientOcclusionIntegrator::pixelSeed(settings_.seed, x, y), glm::mat3(basisAround(n)),
+                     [&](const DirectionLanes& d, int count, float* out) {
+                       for (int k = 0; k < count; ++k) {
+                         out[k] = static_cast<float>(
+                             hitDistance(origin, dvec3(d.x[k], d.y[k], d.z[k]), rmax, static_cast<int>(i), local));
+                       }
+                     },
+                     e);
   if (steps) *steps += local;
-  return e;
 }
 
 AoResult HeightFieldAo::render() const {
@@ -100,6 +108,8 @@ AoResult HeightFieldAo::render() const {
   std::atomic<std::uint64_t> total{0};
   tbb::parallel_for(tbb::blocked_range<int>(0, height_), [&](const tbb::blocked_range<int>& rows) {
     std::uint64_t steps = 0;
+    AoEstimator estimator(settings_);
+    AoEstimate e;
     for (int y = rows.begin(); y < rows.end(); ++y) {
       for (int x = 0; x < width_; ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) +
@@ -108,7 +118,7 @@ AoResult HeightFieldAo::render() const {
           for (auto& p : planes) p[0][i] = p[1][i] = std::numeric_limits<float>::quiet_NaN();
           continue;
         }
-        const AoEstimate e = estimate(x, y, &steps);
+        estimate(estimator, x, y, e, &steps);
         for (std::size_t j = 0; j < planes.size(); ++j) {
           planes[j][0][i] = static_cast<float>(e.visibility[j]);
           planes[j][1][i] = static_cast<float>(e.stderr[j]);

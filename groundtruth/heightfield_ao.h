@@ -17,6 +17,7 @@ class HeightFieldAo {
   HeightFieldAo(const Image& gbuffer, const Scene& scene, AoSettings settings);
 
   [[nodiscard]] AoEstimate estimate(int x, int y, std::uint64_t* steps = nullptr) const;
+  void estimate(AoEstimator& estimator, int x, int y, AoEstimate& e, std::uint64_t* steps) const;
   [[nodiscard]] AoResult render() const;  // stats.rays counts march steps
 
  private:

@@ -109,6 +109,7 @@ RayScene::RayScene(const Scene& scene, EmbreeDevice& device) : scene_(scene), de
   }
   rtcCommitScene(top_);
   device.check("building the scene BVH");
+  native16_ = rtcGetDeviceProperty(device.handle(), RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED) != 0;
   buildSeconds_ = watch.seconds();
 }
 
@@ -188,69 +189,74 @@ bool RayScene::occluded(const dvec3& origin, const dvec3& direction, double fram
 
 namespace fxt {
 
-namespace {
-
-template <typename Packet>
-void fillPacket(Packet& p, int valid[8], const dvec3& origin, std::span<const dvec3> directions,
-                std::size_t first, float time, float tnear, float tfar) {
-  for (std::size_t k = 0; k < 8; ++k) {
-    const std::size_t i = first + k;
-    const bool active = i < directions.size();
-    valid[k] = active ? -1 : 0;
-    const dvec3 d = active ? directions[i] : dvec3(0, 0, 1);
-    p.org_x[k] = static_cast<float>(origin.x);
-    p.org_y[k] = static_cast<float>(origin.y);
-    p.org_z[k] = static_cast<float>(origin.z);
-    p.dir_x[k] = static_cast<float>(d.x);
-    p.dir_y[k] = static_cast<float>(d.y);
-    p.dir_z[k] = static_cast<float>(d.z);
-    p.tnear[k] = tnear;
-    p.tfar[k] = tfar;
-    p.time[k] = time;
-    p.mask[k] = ~0u;
-    p.id[k] = static_cast<unsigned>(k);
-    p.flags[k] = 0;
+RayPacket::RayPacket(const RayScene& rays, Query query, int width)
+    : scene_(rays.handle()), rays_(rays), query_(query), width_(width) {
+  if (width_ == 0) width_ = rays.native16() ? 16 : 8;
+  FXT_CHECK(width_ == 8 || width_ == 16);
+  std::memset(&packet_, 0, sizeof packet_);
+  std::memset(&half_, 0, sizeof half_);
+  for (int k = 0; k < 16; ++k) {
+    packet_.ray.mask[k] = ~0u;
+    packet_.ray.id[k] = static_cast<unsigned>(k);
+  }
+  for (RTCRayHit8& h : half_) {
+    for (int k = 0; k < 8; ++k) h.ray.mask[k] = ~0u, h.ray.id[k] = static_cast<unsigned>(k);
   }
 }
 
-}  // namespace
-
-void RayScene::distancesFrom(const dvec3& origin, std::span<const dvec3> directions,
-                             double frameTime, float tnear, float tfar,
-                             std::span<double> distances) const {
-  FXT_CHECK_EQ(directions.size(), distances.size());
-  const float time = embreeTime(frameTime);
-  for (std::size_t first = 0; first < directions.size(); first += 8) {
-    alignas(32) RTCRayHit8 packet;
-    alignas(32) int valid[8];
-    fillPacket(packet.ray, valid, origin, directions, first, time, tnear, tfar);
-    for (int k = 0; k < 8; ++k) packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    rtcIntersect8(valid, top_, &context, &packet);
-    for (std::size_t k = 0; k < 8 && first + k < directions.size(); ++k) {
-      distances[first + k] = packet.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID
-                                 ? static_cast<double>(kInfinity)
-                                 : static_cast<double>(packet.ray.tfar[k]);
+void RayPacket::setOrigin(const vec3& origin, double frameTime, float tfar) {
+  const float time = rays_.embreeTime(frameTime);
+  for (int k = 0; k < 16; ++k) {
+    packet_.ray.org_x[k] = origin.x, packet_.ray.org_y[k] = origin.y, packet_.ray.org_z[k] = origin.z;
+    packet_.ray.time[k] = time;
+  }
+  for (RTCRayHit8& h : half_) {
+    for (int k = 0; k < 8; ++k) {
+      h.ray.org_x[k] = origin.x, h.ray.org_y[k] = origin.y, h.ray.org_z[k] = origin.z;
+      h.ray.time[k] = time;
     }
   }
+  tfar_ = tfar;
 }
 
-void RayScene::occludedFrom(const dvec3& origin, std::span<const dvec3> directions,
-                            double frameTime, float tnear, float tfar,
-                            std::span<double> distances) const {
-  FXT_CHECK_EQ(directions.size(), distances.size());
-  const float time = embreeTime(frameTime);
-  for (std::size_t first = 0; first < directions.size(); first += 8) {
-    alignas(32) RTCRay8 packet;
-    alignas(32) int valid[8];
-    fillPacket(packet, valid, origin, directions, first, time, tnear, tfar);
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    rtcOccluded8(valid, top_, &context, &packet);
-    for (std::size_t k = 0; k < 8 && first + k < directions.size(); ++k) {
+void RayPacket::trace(const DirectionLanes& d, int count, float* distances) {
+  FXT_CHECK(count >= 1 && count <= 16);
+  for (int k = 0; k < 16; ++k) valid_[k] = k < count ? -1 : 0;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  const bool occluded = query_ == Query::Occluded;
+  if (width_ == 16) {
+    RTCRayHit16& p = packet_;
+    std::memcpy(p.ray.dir_x, d.x, sizeof d.x);
+    std::memcpy(p.ray.dir_y, d.y, sizeof d.y);
+    std::memcpy(p.ray.dir_z, d.z, sizeof d.z);
+    for (int k = 0; k < 16; ++k) p.ray.tfar[k] = tfar_, p.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    if (occluded) {
+      rtcOccluded16(valid_, scene_, &context, &p.ray);
+    } else {
+      rtcIntersect16(valid_, scene_, &context, &p);
+    }
+    for (int k = 0; k < count; ++k) {
       // Embree sets tfar to -inf for an occluded ray.
-      distances[first + k] = packet.tfar[k] < 0.0f ? 0.0 : static_cast<double>(kInfinity);
+      distances[k] = occluded ? (p.ray.tfar[k] < 0.0f ? 0.0f : kInfinity)
+                              : (p.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID ? kInfinity : p.ray.tfar[k]);
+    }
+    return;
+  }
+  for (int h = 0; h < 2 && 8 * h < count; ++h) {
+    RTCRayHit8& p = half_[h];
+    std::memcpy(p.ray.dir_x, d.x + 8 * h, sizeof p.ray.dir_x);
+    std::memcpy(p.ray.dir_y, d.y + 8 * h, sizeof p.ray.dir_y);
+    std::memcpy(p.ray.dir_z, d.z + 8 * h, sizeof p.ray.dir_z);
+    for (int k = 0; k < 8; ++k) p.ray.tfar[k] = tfar_, p.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    if (occluded) {
+      rtcOccluded8(valid_ + 8 * h, scene_, &context, &p.ray);
+    } else {
+      rtcIntersect8(valid_ + 8 * h, scene_, &context, &p);
+    }
+    for (int k = 0; k < 8 && 8 * h + k < count; ++k) {
+      distances[8 * h + k] = occluded ? (p.ray.tfar[k] < 0.0f ? 0.0f : kInfinity)
+                                      : (p.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID ? kInfinity : p.ray.tfar[k]);
     }
   }
 }

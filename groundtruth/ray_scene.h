@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include "core/sampling.h"
 #include "groundtruth/embree_device.h"
 #include "groundtruth/motion_steps.h"
 #include "scenes/scene.h"
@@ -36,13 +37,8 @@ class RayScene {
   [[nodiscard]] bool occluded(const dvec3& origin, const dvec3& direction, double frameTime,
                               float tnear, float tfar) const;
 
-  // Many rays from one origin (AO's directions around a point), traced as packets of 8:
-  // measured 3.8x the rays/s of single rays on these rays (bench/README.md). Each distance is
-  // the first hit's in [tnear, tfar], or +inf; occludedFrom only tells hit (0) from none.
-  void distancesFrom(const dvec3& origin, std::span<const dvec3> directions, double frameTime,
-                     float tnear, float tfar, std::span<double> distances) const;
-  void occludedFrom(const dvec3& origin, std::span<const dvec3> directions, double frameTime,
-                    float tnear, float tfar, std::span<double> distances) const;
+  // Whether Embree traces 16-wide packets natively on this CPU (AVX-512).
+  [[nodiscard]] bool native16() const { return native16_; }
 
   // The object-to-world transform Embree uses for `instance` at frame time t, and its inverse
   // (cached at the shutter center and for static instances: this is on every hit's path).
@@ -67,6 +63,36 @@ class RayScene {
   std::vector<InstanceFrame> centerFrames_;  // at the shutter center, for every instance
   RTCScene top_ = nullptr;
   double buildSeconds_ = 0.0;
+  bool native16_ = false;
+};
+
+// Up to 16 rays from one origin at one time (a point's AO directions) as Embree packets:
+// packets of one point's rays ran 3.8x the rays/s of single rays (bench/README.md). One
+// 16-wide packet where Embree has them natively (AVX-512), else two of 8; `width` forces
+// either (0: the native choice). Allocation-free: one per thread, reused for every point.
+class RayPacket {
+ public:
+  enum class Query {
+    Occluded,  // rtcOccluded: a hit within [0, tfar] reads 0, none +inf
+    Distance,  // rtcIntersect: the first hit's distance in [0, tfar], or +inf
+  };
+  RayPacket(const RayScene& rays, Query query, int width = 0);
+
+  // For the rays that follow: `origin`, frame time, and the far end along unit directions.
+  void setOrigin(const vec3& origin, double frameTime, float tfar);
+  // Lanes [0, count) of `directions` (count in [1, 16]); fills distances[0, count).
+  void trace(const DirectionLanes& directions, int count, float* distances);
+  [[nodiscard]] int width() const { return width_; }
+
+ private:
+  RTCScene scene_;
+  const RayScene& rays_;
+  Query query_;
+  int width_;
+  float tfar_ = 0.0f;
+  alignas(64) int valid_[16];
+  alignas(64) RTCRayHit16 packet_;  // width 16
+  alignas(32) RTCRayHit8 half_[2];  // width 8: lanes 0-7 and 8-15
 };
 
 }  // namespace fxt

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <set>
 #include <vector>
 
@@ -94,6 +95,99 @@ TEST(Hemisphere, CosineSamplesHaveTheRightMoments) {
   }
   EXPECT_NEAR(cosMean / n, 2.0 / 3.0, 1e-4);
   EXPECT_NEAR(uniMean / n, 0.5, 1e-4);
+}
+
+// Lanes from many sequences and indices, including indices past 2^16 and the top bit.
+SampleLanes mixedLanes(std::uint32_t batch) {
+  SampleLanes lanes;
+  for (int l = 0; l < kSampleLanes; ++l) {
+    const auto k = static_cast<std::uint32_t>(l);
+    lanes.seed[l] = hash32(batch * 31u + k / 4u);  // four lanes per sequence
+    lanes.index[l] = batch % 3 == 0 ? batch * 16u + k : hash32(batch ^ (k << 20));
+  }
+  return lanes;
+}
+
+TEST(SampleLanes, OwenSobolBatchIsTheScalarSequenceBitForBit) {
+  for (std::uint32_t batch = 0; batch < 2000; ++batch) {
+    const SampleLanes lanes = mixedLanes(batch);
+    SampleBits bits;
+    owenSobol2(lanes, bits);
+    for (int l = 0; l < kSampleLanes; ++l) {
+      const OwenSobolSequence seq(lanes.seed[l]);
+      ASSERT_EQ(bits.u[0][l], seq.sample(lanes.index[l], 0) * 4294967296.0) << batch << " " << l;
+      ASSERT_EQ(bits.u[1][l], seq.sample(lanes.index[l], 1) * 4294967296.0) << batch << " " << l;
+    }
+  }
+}
+
+TEST(SampleLanes, ConsecutiveBatchesAreTheLaneBatches) {
+  for (std::uint32_t first : {0u, 16u, 496u, 65520u, 0xfffffff0u}) {
+    SampleLanes lanes;
+    for (int l = 0; l < kSampleLanes; ++l) lanes.seed[l] = 77u, lanes.index[l] = first + static_cast<std::uint32_t>(l);
+    SampleBits a, b, c, d;
+    owenSobol2(lanes, a);
+    owenSobol2(77u, first, b);
+    random2(lanes, c);
+    random2(77u, first, d);
+    for (int l = 0; l < kSampleLanes; ++l) {
+      for (int dim = 0; dim < 2; ++dim) {
+        EXPECT_EQ(a.u[dim][l], b.u[dim][l]);
+        EXPECT_EQ(c.u[dim][l], d.u[dim][l]);
+      }
+    }
+  }
+}
+
+TEST(SampleLanes, RandomBatchIsTheScalarSequenceBitForBit) {
+  for (std::uint32_t batch = 0; batch < 2000; ++batch) {
+    const SampleLanes lanes = mixedLanes(batch);
+    SampleBits bits;
+    random2(lanes, bits);
+    for (int l = 0; l < kSampleLanes; ++l) {
+      const RandomSequence seq(lanes.seed[l]);
+      ASSERT_EQ(bits.u[0][l], seq.sample(lanes.index[l], 0) * 4294967296.0);
+      ASSERT_EQ(bits.u[1][l], seq.sample(lanes.index[l], 1) * 4294967296.0);
+    }
+  }
+}
+
+// The two hemisphere maps in double throughout (the scalar functions take the azimuth in float).
+dvec3 hemisphereInDouble(HemisphereMap map, dvec2 u) {
+  const double phi = 2.0 * kPi * u.y;
+  const double z = map == HemisphereMap::Cosine ? std::sqrt(1.0 - u.x) : u.x;
+  const double r = map == HemisphereMap::Cosine ? std::sqrt(u.x) : std::sqrt(1.0 - u.x * u.x);
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+TEST(SampleLanes, DirectionsMatchTheMapsInTheBasis) {
+  // Float directions against the maps in double: within 3e-7 (float rounding), unit length,
+  // in the hemisphere of the basis' normal. Includes the extremes of both coordinates.
+  const dvec3 n = glm::normalize(dvec3(0.3, -0.5, 0.8));
+  const glm::dmat3 basis = basisAround(n);
+  double worst = 0.0;
+  for (HemisphereMap map : {HemisphereMap::Cosine, HemisphereMap::Uniform}) {
+    for (std::uint32_t batch = 0; batch < 3000; ++batch) {
+      SampleBits bits;
+      for (int l = 0; l < kSampleLanes; ++l) {
+        const auto k = static_cast<std::uint32_t>(l);
+        bits.u[0][l] = batch == 0 ? (k < 8 ? k * 0x1fffffffu : ~0u - k) : hash32(batch * 16u + k);
+        bits.u[1][l] = batch == 1 ? k << 28 | k : hash32(~(batch * 16u + k));
+      }
+      DirectionLanes d;
+      hemisphereDirections(map, bits, glm::mat3(basis), d);
+      for (int l = 0; l < kSampleLanes; ++l) {
+        const dvec2 u(bits.u[0][l] / 4294967296.0, bits.u[1][l] / 4294967296.0);
+        const dvec3 expected = basis * hemisphereInDouble(map, u);
+        const dvec3 got(d.x[l], d.y[l], d.z[l]);
+        worst = std::max(worst, glm::length(got - expected));
+        ASSERT_NEAR(glm::length(got - expected), 0.0, 3e-7) << "batch " << batch << " lane " << l;
+        ASSERT_NEAR(glm::length(got), 1.0, 3e-7);
+        ASSERT_GE(glm::dot(got, n), -1e-7);
+      }
+    }
+  }
+  std::cout << "[ measured ] largest float direction error " << worst << "\n";
 }
 
 TEST(Basis, IsOrthonormalWithNormalAsZ) {

@@ -11,9 +11,13 @@ namespace {
 
 // A wall at distance a (in units of the radius) along -y: blocked iff -w_y > a.
 auto wallOracle(double a) {
-  return [a](std::span<const dvec3> directions, double, std::span<double> out) {
-    for (std::size_t i = 0; i < directions.size(); ++i) out[i] = -directions[i].y > a ? 0.0 : kInfinity;
+  return [a](const DirectionLanes& d, int count, float* out) {
+    for (int i = 0; i < count; ++i) out[i] = -d.y[i] > a ? 0.0f : kInfinity;
   };
+}
+
+AoEstimate estimateAo(const AoSettings& s, std::uint32_t seed, auto oracle) {
+  return AoEstimator(s).estimate(seed, glm::mat3(1.0f), oracle);
 }
 
 TEST(AoEstimator, ErrorBarsFollowStudentsT) {
@@ -33,8 +37,7 @@ TEST(AoEstimator, ErrorBarsFollowStudentsT) {
       int within = 0;
       const int points = 1500;
       for (int p = 0; p < points; ++p) {
-        const AoEstimate e = estimateAo(s, hash32(static_cast<std::uint32_t>(p)), glm::dmat3(1.0),
-                                        wallOracle(a));
+        const AoEstimate e = estimateAo(s, hash32(static_cast<std::uint32_t>(p)), wallOracle(a));
         const double err = e.visibility[0] - truth;
         z2 += err * err / (e.stderr[0] * e.stderr[0]);
         se2 += e.stderr[0] * e.stderr[0];
@@ -57,17 +60,19 @@ TEST(AoEstimator, AdaptiveSamplingStopsAtTheTargetOrTheBudget) {
   s.radii = {1.0};
   s.targetStderr = 0.004;
   auto wall = wallOracle(0.3);
-  const AoEstimate e = estimateAo(s, 5, glm::dmat3(1.0), wall);
+  const AoEstimate e = estimateAo(s, 5, wall);
   EXPECT_LE(e.stderr[0], s.targetStderr);
   EXPECT_GT(e.samples, s.minSamples);
   s.maxSamples = 128;
-  const AoEstimate capped = estimateAo(s, 5, glm::dmat3(1.0), wall);
+  const AoEstimate capped = estimateAo(s, 5, wall);
   EXPECT_EQ(capped.samples, 128);
-  // Nothing in the way: stops as soon as the unseen-event floor sqrt(.5)/n meets the target.
+  // Nothing in the way: stops as soon as the resolution floor sqrt(16 / 6) / n meets the
+  // target (both halves see the same floor).
   s.maxSamples = 4096;
-  const AoEstimate open = estimateAo(s, 5, glm::dmat3(1.0), wallOracle(2.0));
+  const AoEstimate open = estimateAo(s, 5, wallOracle(2.0));
   EXPECT_EQ(open.visibility[0], 1.0);
-  EXPECT_EQ(open.samples, 256);  // sqrt(.5)/128 = 0.0055 > 0.004 >= sqrt(.5)/256
+  EXPECT_EQ(open.samples, 512);  // 1.63 / 256 = 0.0064 > 0.004 >= 1.63 / 512
+  EXPECT_NEAR(open.stderr[0], std::sqrt(16.0 / 6.0) / 512, 1e-15);
 }
 
 }  // namespace

@@ -69,11 +69,12 @@ TEST(AoIntegrator, OpenPlaneIsExactlyOne) {
   const AoResult result = AmbientOcclusionIntegrator(*r.rays, s).render();
   for (const Image& image : result.images) {
     for (float v : image.channel(aochannel::kVisibility)) ASSERT_EQ(v, 1.0f);
-    // Nothing was ever hit: the error is the floor for an unseen event, sqrt(0.5) / n.
+    // Nothing was ever hit: the error is the resolution floor, sqrt(K / 6) / n for K
+    // replicates (stopping_rule.h).
     auto n = image.channel(aochannel::kSamples);
     auto e = image.channel(aochannel::kStderr);
     for (std::size_t i = 0; i < e.size(); ++i) {
-      ASSERT_NEAR(e[i], std::sqrt(0.5) / n[i], 1e-7);
+      ASSERT_NEAR(e[i], std::sqrt(s.replicates / 6.0) / n[i], 1e-7);
       ASSERT_LE(e[i], s.targetStderr);
     }
   }

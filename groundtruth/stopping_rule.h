@@ -1,0 +1,129 @@
+// Adaptive stopping that leaves the estimate and its error bar honest, shared by the AO and
+// motion-blur truths (derivation and measurements: docs/ground-truth-statistics.md).
+//
+// A pixel's K replicates (independent scrambles) are split into two halves. Each half runs
+// its own stopping rule on its own spread, but its estimate is read at the round where the
+// *other* half stopped: a sample count that does not depend on its own samples. So each
+// half's mean is an unbiased estimate at a fixed count, and its spread an unbiased variance
+// estimate there, however the rule behaves (cross-fitting). Stopping on a pixel's own spread
+// instead selects the rounds where the spread happened to be small, which biased bins of V
+// by up to 4% of the target and thickened the error's tails. Both halves run until both have
+// stopped; the result is the mean of the two halves' means.
+//
+// Error bars never claim less than the resolution floor. A replicate's mean of m samples of a
+// quantity whose samples are `range` apart moves in steps of range / m; an unbiased replicate
+// of a value a fraction f of a step past a lattice point must spread over the two points
+// around it at least, a variance of f (1 - f) (range / m)^2. Replicates that agree exactly
+// have no spread, yet cannot have seen below one step: their claimed variance is that
+// minimum at the average f (1/6), over the replicates.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <span>
+#include <vector>
+
+#include "core/error.h"
+
+namespace fxt {
+
+class CrossFitStopping {
+ public:
+  // `channels`: the quantities estimated from the same samples (AO's radii, motion blur's
+  // R, G, B); the rule stops on the worst. `target`: the standard error to stop at, or 0 for
+  // a fixed budget (no rule: the joint spread of all replicates at the last round).
+  CrossFitStopping(int replicates, int channels, double target)
+      : K_(replicates), C_(channels), target_(target), half_(replicates / 2) {
+    FXT_CHECK(replicates >= 2 && channels >= 1);
+    FXT_CHECK_MSG(target == 0.0 || replicates >= 4, "adaptive stopping needs 4 replicates, got {}", replicates);
+    value_.resize(static_cast<std::size_t>(C_));
+    error_.resize(static_cast<std::size_t>(C_));
+  }
+
+  void start() {
+    rounds_ = 0;
+    stopped_[0] = stopped_[1] = -1;
+  }
+
+  // After the round that brought every replicate to m samples. sums[k * channels + c]: the
+  // sum of replicate k's m contributions to channel c. range[c]: how far apart channel c's
+  // contributions can be (1 for AO's, the spread of the colors seen for motion blur). `last`:
+  // the budget is spent. Returns true when sampling stops; value() and stderr() then hold
+  // the result.
+  bool round(int m, std::span<const double> sums, std::span<const double> range, bool last) {
+    FXT_CHECK_EQ(sums.size(), static_cast<std::size_t>(K_) * static_cast<std::size_t>(C_));
+    if (target_ == 0.0) {
+      if (!last) return false;
+      for (int c = 0; c < C_; ++c) {
+        const Stats s = stats(m, sums, c, 0, K_, range[static_cast<std::size_t>(c)]);
+        value_[static_cast<std::size_t>(c)] = s.mean;
+        error_[static_cast<std::size_t>(c)] = s.stderr;
+      }
+      return true;
+    }
+    const int r = rounds_++;
+    // Grows to the most rounds seen, then stays: no allocation per pixel.
+    if (history_.size() < static_cast<std::size_t>(rounds_ * 2 * C_)) history_.resize(static_cast<std::size_t>(rounds_ * 2 * C_));
+    for (int h = 0; h < 2; ++h) {
+      double worst = 0.0;
+      for (int c = 0; c < C_; ++c) {
+        const Stats s = stats(m, sums, c, h == 0 ? 0 : half_, h == 0 ? half_ : K_, range[static_cast<std::size_t>(c)]);
+        at(r, c, h) = s;
+        worst = std::max(worst, s.stderr);
+      }
+      // Each half's own rule: its mean's error within sqrt(2) of the target, so the mean of
+      // two such halves is within the target.
+      if (stopped_[h] < 0 && (worst <= std::sqrt(2.0) * target_ || last)) stopped_[h] = r;
+    }
+    if (stopped_[0] < 0 || stopped_[1] < 0) return false;
+    for (int c = 0; c < C_; ++c) {
+      // Half 0 at half 1's stopping round and the other way round.
+      const Stats& a = at(stopped_[1], c, 0);
+      const Stats& b = at(stopped_[0], c, 1);
+      value_[static_cast<std::size_t>(c)] = 0.5 * (a.mean + b.mean);
+      error_[static_cast<std::size_t>(c)] = 0.5 * std::sqrt(a.stderr * a.stderr + b.stderr * b.stderr);
+    }
+    return true;
+  }
+
+  [[nodiscard]] double value(int channel) const { return value_[static_cast<std::size_t>(channel)]; }
+  [[nodiscard]] double stderr(int channel) const { return error_[static_cast<std::size_t>(channel)]; }
+
+  // The resolution floor of the mean of `replicates` replicates of m samples each:
+  // range / (m sqrt(6 replicates)), 1.63 / N for 16 replicates of N / 16 samples.
+  static double resolutionFloor(int replicates, int m, double range) {
+    return range / (m * std::sqrt(6.0 * replicates));
+  }
+
+ private:
+  struct Stats {
+    double mean = 0.0, stderr = 0.0;
+  };
+  Stats& at(int round, int c, int h) { return history_[static_cast<std::size_t>((round * C_ + c) * 2 + h)]; }
+
+  // The mean of replicates [first, end) of channel c and its standard error: their spread
+  // over sqrt(count) (replicate means are independent, identically distributed), floored.
+  [[nodiscard]] Stats stats(int m, std::span<const double> sums, int c, int first, int end, double range) const {
+    const int n = end - first;
+    double mean = 0.0;
+    for (int k = first; k < end; ++k) mean += sums[static_cast<std::size_t>(k * C_ + c)] / m;
+    mean /= n;
+    double var = 0.0;
+    for (int k = first; k < end; ++k) {
+      const double d = sums[static_cast<std::size_t>(k * C_ + c)] / m - mean;
+      var += d * d;
+    }
+    var /= n - 1;
+    return {mean, std::max(std::sqrt(var / n), resolutionFloor(n, m, range))};
+  }
+
+  int K_, C_;
+  double target_;
+  int half_;                                // replicates [0, half_) and [half_, K)
+  std::vector<Stats> history_;  // per round, channel and half
+  int rounds_ = 0;
+  int stopped_[2] = {-1, -1};  // each half's own stopping round
+  std::vector<double> value_, error_;
+};
+
+}  // namespace fxt

@@ -10,6 +10,7 @@ add_library(fxtruth_groundtruth
   ao_settings.cpp
   ao_integrator.cpp
   gt_cache.cpp
+  heightfield_mesh.cpp
   heightfield_ao.cpp
   ao_truth.cpp
   mb_settings.cpp

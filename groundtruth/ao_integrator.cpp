@@ -43,7 +43,7 @@ AoEstimate AmbientOcclusionIntegrator::estimate(const dvec3& position, const dve
                                                 std::uint32_t pointSeed, std::uint64_t* rays) const {
   AoEstimator estimator(settings_);
   RayPacket packet(rays_, queryFor(occlusionOnly_), packetWidth_);
-  packet.setOrigin(vec3(position + normal * rayOffset(position)), rays_.scene().shutter.center,
+  packet.setOrigin(vec3(position + normal * rayOffset(position)), rays_.embreeTime(rays_.scene().shutter.center),
                    estimator.maxDistance());
   std::uint64_t traced = 0;
   AoEstimate e = estimator.estimate(pointSeed, glm::mat3(basisAround(normal)),
@@ -63,7 +63,7 @@ AoResult AmbientOcclusionIntegrator::render(const Image& gbuffer) const {
   const int height = scene.resolution.y;
   FXT_CHECK_EQ(gbuffer.width(), width);
   FXT_CHECK_EQ(gbuffer.height(), height);
-  const double tc = scene.shutter.center;
+  const float time = rays_.embreeTime(scene.shutter.center);
   const std::span<const float> depth = gbuffer.channel(gbuffer::kDepth);
   std::span<const float> position[3], normal[3];
   for (int c = 0; c < 3; ++c) {
@@ -129,7 +129,7 @@ AoResult AmbientOcclusionIntegrator::render(const Image& gbuffer) const {
                 // point; the offset (16 ulps) clears it as it clears Embree's float origin.
                 const dvec3 p(position[0][i], position[1][i], position[2][i]);
                 const dvec3 n = glm::normalize(dvec3(normal[0][i], normal[1][i], normal[2][i]));
-                packet.setOrigin(vec3(p + n * rayOffset(p)), tc, estimator.maxDistance());
+                packet.setOrigin(vec3(p + n * rayOffset(p)), time, estimator.maxDistance());
                 estimator.estimate(pixelSeed(settings_.seed, x, y), glm::mat3(basisAround(n)), trace, e);
                 for (std::size_t j = 0; j < planes.size(); ++j) {
                   planes[j].v[i] = static_cast<float>(e.visibility[j]);

@@ -190,8 +190,11 @@ bool RayScene::occluded(const dvec3& origin, const dvec3& direction, double fram
 namespace fxt {
 
 RayPacket::RayPacket(const RayScene& rays, Query query, int width)
-    : scene_(rays.handle()), rays_(rays), query_(query), width_(width) {
-  if (width_ == 0) width_ = rays.native16() ? 16 : 8;
+    : RayPacket(rays.handle(), rays.native16(), query, width) {}
+
+RayPacket::RayPacket(RTCScene scene, bool native16, Query query, int width)
+    : scene_(scene), query_(query), width_(width) {
+  if (width_ == 0) width_ = native16 ? 16 : 8;
   FXT_CHECK(width_ == 8 || width_ == 16);
   std::memset(&packet_, 0, sizeof packet_);
   std::memset(&half_, 0, sizeof half_);
@@ -204,8 +207,7 @@ RayPacket::RayPacket(const RayScene& rays, Query query, int width)
   }
 }
 
-void RayPacket::setOrigin(const vec3& origin, double frameTime, float tfar) {
-  const float time = rays_.embreeTime(frameTime);
+void RayPacket::setOrigin(const vec3& origin, float time, float tfar) {
   for (int k = 0; k < 16; ++k) {
     packet_.ray.org_x[k] = origin.x, packet_.ray.org_y[k] = origin.y, packet_.ray.org_z[k] = origin.z;
     packet_.ray.time[k] = time;

@@ -77,16 +77,18 @@ class RayPacket {
     Distance,  // rtcIntersect: the first hit's distance in [0, tfar], or +inf
   };
   RayPacket(const RayScene& rays, Query query, int width = 0);
+  // Against any committed Embree scene (`native16`: the device has 16-wide packets).
+  RayPacket(RTCScene scene, bool native16, Query query, int width = 0);
 
-  // For the rays that follow: `origin`, frame time, and the far end along unit directions.
-  void setOrigin(const vec3& origin, double frameTime, float tfar);
+  // For the rays that follow: `origin`, Embree's time in [0, 1], and the far end along unit
+  // directions.
+  void setOrigin(const vec3& origin, float embreeTime, float tfar);
   // Lanes [0, count) of `directions` (count in [1, 16]); fills distances[0, count).
   void trace(const DirectionLanes& directions, int count, float* distances);
   [[nodiscard]] int width() const { return width_; }
 
  private:
   RTCScene scene_;
-  const RayScene& rays_;
   Query query_;
   int width_;
   float tfar_ = 0.0f;

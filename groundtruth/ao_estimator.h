@@ -42,7 +42,7 @@ class AoEstimator {
     hardOneRadius_ = s_.radii.size() == 1 && s_.weighting != AoWeighting::Obscurance;
     seeds_.resize(static_cast<std::size_t>(s_.replicates));
     sums_.resize(static_cast<std::size_t>(s_.replicates) * s_.radii.size());
-    ranges_.assign(s_.radii.size(), 1.0);  // every contribution is in [0, 1]
+    ranges_.assign(2 * s_.radii.size(), 1.0);  // every contribution is in [0, 1]
   }
 
   [[nodiscard]] const AoSettings& settings() const { return s_; }

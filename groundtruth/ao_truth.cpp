@@ -1,5 +1,7 @@
 #include "groundtruth/ao_truth.h"
 
+#include <optional>
+
 #include "core/content_hash.h"
 #include "groundtruth/gbuffer.h"
 #include "groundtruth/heightfield_ao.h"
@@ -19,7 +21,7 @@ std::string aoTruthKey(const Scene& scene, const AoSettings& s, std::size_t radi
 }
 
 AoTruth computeAoTruth(const RayScene& rays, const AoSettings& settings, AoReference reference,
-                       const GroundTruthCache* cache) {
+                       const GroundTruthCache* cache, const Image* gbuffer) {
   const Scene& scene = rays.scene();
   AoTruth truth;
   if (cache) {
@@ -35,11 +37,12 @@ AoTruth computeAoTruth(const RayScene& rays, const AoSettings& settings, AoRefer
       return truth;
     }
   }
+  std::optional<Image> rendered;
+  if (!gbuffer) gbuffer = &rendered.emplace(renderGBuffer(rays));
   if (reference == AoReference::RayTraced) {
-    truth.result = AmbientOcclusionIntegrator(rays, settings).render();
+    truth.result = AmbientOcclusionIntegrator(rays, settings).render(*gbuffer);
   } else {
-    const Image gbuffer = renderGBuffer(rays);
-    truth.result = HeightFieldAo(gbuffer, scene, settings).render();
+    truth.result = HeightFieldAo(*gbuffer, scene, settings).render();
   }
   if (cache) {
     for (std::size_t j = 0; j < settings.radii.size(); ++j) {

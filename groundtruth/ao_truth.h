@@ -23,8 +23,9 @@ struct AoTruth {
 };
 
 // Loads every radius from `cache` if all are there; otherwise computes and stores them.
-// `cache` may be null (compute only).
+// `cache` may be null (compute only). `gbuffer`: renderGBuffer(rays), if the caller has it
+// (the primary hits are then not traced again); null renders it.
 AoTruth computeAoTruth(const RayScene& rays, const AoSettings& settings, AoReference reference,
-                       const GroundTruthCache* cache);
+                       const GroundTruthCache* cache, const Image* gbuffer = nullptr);
 
 }  // namespace fxt

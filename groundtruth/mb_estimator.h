@@ -1,7 +1,8 @@
 // The per-pixel shutter average of motion-blur ground truth, C = (1/e) Int L(t) dt over the
 // open shutter: times from the chosen sampler (Owen-scrambled Sobol dimension 0 is stratified
-// in time), replicates of independent scrambles for an honest standard error, and adaptive
-// doubling of the sample count until the standard error reaches the target (as ao_estimator.h).
+// in time), replicates of independent scrambles for the standard error, and adaptive doubling
+// of the sample count until the standard error reaches the target, by the cross-fitted rule
+// of stopping_rule.h (as ao_estimator.h; docs/ground-truth-statistics.md).
 #pragma once
 
 #include <algorithm>
@@ -14,12 +15,13 @@
 #include "core/math.h"
 #include "core/sampling.h"
 #include "groundtruth/mb_settings.h"
+#include "groundtruth/stopping_rule.h"
 
 namespace fxt {
 
 struct MbEstimate {
   dvec3 color{0.0};   // linear RGB, the shutter average
-  dvec3 stderr{0.0};  // per channel: standard error of `color`, >= sqrt(.5)/samples
+  dvec3 stderr{0.0};  // per channel: standard error of `color`, >= the resolution floor
   int samples = 0;    // shutter times
 
   // What the adaptive stop and the `mb.stderr` channel use: the worst channel.
@@ -32,9 +34,15 @@ struct MbEstimate {
 template <typename Radiance>
 MbEstimate estimateShutterAverage(const MbSettings& s, std::uint32_t pixelSeed, Radiance&& radiance) {
   const auto replicates = static_cast<std::size_t>(s.replicates);
-  std::vector<dvec3> sums(replicates, dvec3(0.0));
+  std::vector<double> sums(replicates * 3, 0.0);
   std::vector<double> fractions;
   std::vector<dvec3> colors;
+  CrossFitStopping stopping(s.replicates, 3, s.targetStderr);
+  stopping.start();
+  const auto half = static_cast<std::size_t>(stopping.half());
+  // Each half's lowest and highest value seen per channel: the contrast its floor scales by.
+  dvec3 low[2] = {dvec3(kInfinity), dvec3(kInfinity)}, high[2] = {dvec3(-kInfinity), dvec3(-kInfinity)};
+  std::vector<double> range(6);
   MbEstimate e;
 
   const int perReplicateMax = std::max(1, s.maxSamples / s.replicates);
@@ -58,34 +66,40 @@ MbEstimate estimateShutterAverage(const MbSettings& s, std::uint32_t pixelSeed, 
     colors.assign(fractions.size(), dvec3(0.0));
     radiance(std::span<const double>(fractions), std::span<dvec3>(colors));
     for (std::size_t k = 0; k < replicates; ++k) {
-      for (std::size_t i = 0; i < perReplicate; ++i) sums[k] += colors[k * perReplicate + i];
+      const int h = k < half ? 0 : 1;
+      for (std::size_t i = 0; i < perReplicate; ++i) {
+        const dvec3& c = colors[k * perReplicate + i];
+        for (int ch = 0; ch < 3; ++ch) sums[k * 3 + static_cast<std::size_t>(ch)] += c[ch];
+        low[h] = glm::min(low[h], c);
+        high[h] = glm::max(high[h], c);
+      }
     }
     done = target;
-    // As for AO: replicates that all saw the same color (nothing crossed the pixel in any
-    // sample) have zero spread, yet a thin object crossing in 1% of the shutter is missed by
-    // a few dozen samples. The error is never claimed below the Jeffreys-posterior spread of
-    // an event not seen in n trials, sqrt(0.5) / n, in units of a unit color step.
-    // Unlike AO's floor, it is added in quadrature, not as a maximum: stratified in time, a
-    // moving edge leaves one stratum per replicate random, so the replicate means take two
-    // values and a near-agreement (1 of 16 different) under-reports the spread just as a full
-    // agreement does, and adaptive stopping picks exactly those. Measured on a sliding tilted
-    // edge (MbIntegrator.StandardErrorIsHonest): within 2 sigma 0.915 -> 0.934 (t15: 0.936),
-    // rms stderr / rms error 0.89 -> 0.97.
-    const double resolution = std::sqrt(0.5) / (static_cast<double>(done) * s.replicates);
-    // Replicate means are independent, identically distributed estimates of C.
-    dvec3 mean(0.0);
-    for (std::size_t k = 0; k < replicates; ++k) mean += sums[k] / static_cast<double>(done);
-    mean /= static_cast<double>(replicates);
-    dvec3 var(0.0);
-    for (std::size_t k = 0; k < replicates; ++k) {
-      const dvec3 dm = sums[k] / static_cast<double>(done) - mean;
-      var += dm * dm;
+    // The resolution floor per channel (stopping_rule.h) scaled by the contrast the half saw
+    // in it: a channel that stays constant across an edge (both surfaces alike in it) has no
+    // step to resolve. Times stratified across one edge leave each replicate one random
+    // stratum: its mean is one of two lattice values, a Bernoulli of unknown f, variance
+    // f (1 - f) per step^2. The floor stands in where a half's replicates agree, and then f's
+    // Jeffreys posterior given n agreeing draws has E[f (1 - f)] = (n + 1/2) / (2 (n + 1) (n + 2)),
+    // not the 1/6 of an f nothing is known about: sqrt(6 that) of the floor (0.53 for n = 8).
+    // A half that saw one color only (nothing crossed the pixel in its samples) knows neither
+    // the contrast nor f of what it missed: the unit step (colors' usual range), and the full
+    // floor, as for AO.
+    for (int h = 0; h < 2; ++h) {
+      const dvec3 contrast = high[h] - low[h];
+      const bool sawOneColor = contrast.r == 0.0 && contrast.g == 0.0 && contrast.b == 0.0;
+      const double n = h == 0 ? static_cast<double>(half) : static_cast<double>(replicates - half);
+      const double agreeing = std::sqrt(6.0 * (n + 0.5) / (2.0 * (n + 1.0) * (n + 2.0)));
+      for (int ch = 0; ch < 3; ++ch) {
+        range[static_cast<std::size_t>(h * 3 + ch)] = sawOneColor ? 1.0 : agreeing * contrast[ch];
+      }
     }
-    var /= static_cast<double>(replicates - 1);
-    e.color = mean;
-    e.stderr = glm::sqrt(var / static_cast<double>(replicates) + resolution * resolution);
-    if ((s.targetStderr > 0.0 && e.maxStderr() <= s.targetStderr) || done >= perReplicateMax) break;
+    if (stopping.round(done, sums, range, done >= perReplicateMax)) break;
     target = std::min(perReplicateMax, 2 * done);
+  }
+  for (int ch = 0; ch < 3; ++ch) {
+    e.color[ch] = stopping.value(ch);
+    e.stderr[ch] = stopping.stderr(ch);
   }
   FXT_CHECK_MSG(std::isfinite(e.color.r) && std::isfinite(e.color.g) && std::isfinite(e.color.b),
                 "non-finite shutter average ({}, {}, {})", e.color.r, e.color.g, e.color.b);

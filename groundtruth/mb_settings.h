@@ -18,9 +18,11 @@ struct MbSettings {
   // The time sampler: Owen-scrambled Sobol dimension 0 (stratified in time, one independent
   // scramble per replicate) or independent uniform times. Shared with AO: the same sequences.
   AoSampler sampler = AoSampler::OwenSobol;
-  int replicates = 16;          // independent scrambles per pixel, [2, 256]: the stderr's source
-  int minSamples = 64;          // shutter times per pixel, [replicates, maxSamples]
-  int maxSamples = 4096;        // shutter times per pixel, [minSamples, 2^24]
+  // Independent scrambles per pixel, [2, 256] ([4, 256] with a target: the stopping rule
+  // splits them in two halves): the standard error's source.
+  int replicates = 16;
+  int minSamples = 64;          // shutter times per pixel, >= replicates: the first round (capped by maxSamples)
+  int maxSamples = 4096;        // shutter times per pixel, [replicates, 2^24]
   double targetStderr = 0.005;  // per-pixel standard error (max over R, G, B) to stop at, [0, 1); 0: run to max
   std::uint32_t seed = 0;
 

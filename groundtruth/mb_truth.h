@@ -13,7 +13,7 @@ namespace fxt {
 
 // Bumped whenever the motion-blur integrator changes the numbers it produces (on top of
 // kGroundTruthVersion, which covers the shared tracing and shading).
-inline constexpr const char* kMbTruthVersion = "mb-1";
+inline constexpr const char* kMbTruthVersion = "mb-2";
 
 // Hashes the scene's content (shutter included: apply the exposure first, withMbShutter), the
 // sampler and its budget, the seed and the code versions.

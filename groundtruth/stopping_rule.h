@@ -46,16 +46,19 @@ class CrossFitStopping {
   }
 
   // After the round that brought every replicate to m samples. sums[k * channels + c]: the
-  // sum of replicate k's m contributions to channel c. range[c]: how far apart channel c's
-  // contributions can be (1 for AO's, the spread of the colors seen for motion blur). `last`:
-  // the budget is spent. Returns true when sampling stops; value() and stderr() then hold
-  // the result.
+  // sum of replicate k's m contributions to channel c. range[h * channels + c]: how far apart
+  // channel c's contributions can be, as half h (replicates [0, K/2) or the rest) knows it
+  // (1 for AO's; the spread of the colors that half saw, for motion blur: each half's rule
+  // must depend on its own samples only). `last`: the budget is spent. Returns true when
+  // sampling stops; value() and stderr() then hold the result.
   bool round(int m, std::span<const double> sums, std::span<const double> range, bool last) {
     FXT_CHECK_EQ(sums.size(), static_cast<std::size_t>(K_) * static_cast<std::size_t>(C_));
+    FXT_CHECK_EQ(range.size(), static_cast<std::size_t>(2 * C_));
+    auto rangeOf = [&](int h, int c) { return range[static_cast<std::size_t>(h * C_ + c)]; };
     if (target_ == 0.0) {
       if (!last) return false;
       for (int c = 0; c < C_; ++c) {
-        const Stats s = stats(m, sums, c, 0, K_, range[static_cast<std::size_t>(c)]);
+        const Stats s = stats(m, sums, c, 0, K_, std::max(rangeOf(0, c), rangeOf(1, c)));
         value_[static_cast<std::size_t>(c)] = s.mean;
         error_[static_cast<std::size_t>(c)] = s.stderr;
       }
@@ -67,7 +70,7 @@ class CrossFitStopping {
     for (int h = 0; h < 2; ++h) {
       double worst = 0.0;
       for (int c = 0; c < C_; ++c) {
-        const Stats s = stats(m, sums, c, h == 0 ? 0 : half_, h == 0 ? half_ : K_, range[static_cast<std::size_t>(c)]);
+        const Stats s = stats(m, sums, c, h == 0 ? 0 : half_, h == 0 ? half_ : K_, rangeOf(h, c));
         at(r, c, h) = s;
         worst = std::max(worst, s.stderr);
       }
@@ -86,6 +89,7 @@ class CrossFitStopping {
     return true;
   }
 
+  [[nodiscard]] int half() const { return half_; }  // replicates [0, half) are the first half
   [[nodiscard]] double value(int channel) const { return value_[static_cast<std::size_t>(channel)]; }
   [[nodiscard]] double stderr(int channel) const { return error_[static_cast<std::size_t>(channel)]; }
 

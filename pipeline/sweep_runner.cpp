@@ -354,10 +354,10 @@ void runAo(Session& session, const Scene& scene, const RayScene& rays, const Ima
   AoSettings truthSettings;
   const std::vector<AoJob> jobs = aoJobs(scene, session.spec, truthSettings);
   Stopwatch truthWatch;
-  const AoTruth truth = computeAoTruth(rays, truthSettings, AoReference::RayTraced, &session.cache);
+  const AoTruth truth = computeAoTruth(rays, truthSettings, AoReference::RayTraced, &session.cache, &gbuffer);
   std::optional<AoTruth> heightField;
   if (session.spec.heightField) {
-    heightField = computeAoTruth(rays, truthSettings, AoReference::HeightField, &session.cache);
+    heightField = computeAoTruth(rays, truthSettings, AoReference::HeightField, &session.cache, &gbuffer);
   }
   (truth.fromCache ? outcome.truthReused : outcome.truthComputed) += 1;
   if (heightField) (heightField->fromCache ? outcome.truthReused : outcome.truthComputed) += 1;

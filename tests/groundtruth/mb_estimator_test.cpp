@@ -96,7 +96,8 @@ TEST(MbEstimator, ConstantRadianceIsExact) {
   });
   EXPECT_EQ(vec3(e.color), value);
   EXPECT_EQ(e.samples, s.maxSamples);
-  EXPECT_EQ(e.stderr, dvec3(std::sqrt(0.5) / s.maxSamples)) << "zero spread: only the floor";
+  // Zero spread: only the resolution floor of the unit step, sqrt(K / 6) / N.
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(e.stderr[c], std::sqrt(s.replicates / 6.0) / s.maxSamples, 1e-15);
 }
 
 TEST(MbEstimator, AdaptiveSamplingStopsAtTheTargetOrTheBudget) {
@@ -111,12 +112,52 @@ TEST(MbEstimator, AdaptiveSamplingStopsAtTheTargetOrTheBudget) {
   const MbEstimate capped = estimateShutterAverage(s, 5, crossing(0.2, 0.6));
   EXPECT_EQ(capped.samples, 512);
   EXPECT_GT(capped.maxStderr(), s.targetStderr);
-  // Nothing crosses: stops as soon as the unseen-event floor sqrt(.5)/n meets the target.
+  // Nothing crosses: stops as soon as the floor of the unit step, sqrt(16 / 6) / n, meets the
+  // target.
   s = MbSettings{};
   s.targetStderr = 0.004;
   const MbEstimate still = estimateShutterAverage(s, 5, crossing(2.0, 3.0));
   EXPECT_EQ(still.color, dvec3(1.0));
-  EXPECT_EQ(still.samples, 256);  // sqrt(.5)/128 = 0.0055 > 0.004 >= sqrt(.5)/256
+  EXPECT_EQ(still.samples, 512);  // 1.63 / 256 = 0.0064 > 0.004 >= 1.63 / 512
+}
+
+TEST(MbEstimator, LowContrastChannelsClaimTheirOwnError) {
+  // A block crossing a wall, the two alike in green, close in red, far apart in blue: each
+  // channel's error is its contrast times the coverage error, and so must be its error bar.
+  // (The unseen-event term of earlier versions was one size for all three: green claimed an
+  // error it cannot have, red twenty times its own.) Points move the edges against the strata.
+  const dvec3 block(0.30, 0.5, 0.1), wall(0.32, 0.5, 0.9);
+  MbSettings s;
+  s.targetStderr = 0.005;
+  s.maxSamples = 1 << 14;
+  dvec3 err2(0.0), se2(0.0);
+  glm::ivec3 within(0);
+  const int points = 1500;
+  for (int p = 0; p < points; ++p) {
+    const double a = 0.1 + 0.3 * (p + 0.5) / points, b = a + 0.43;
+    const MbEstimate e = estimateShutterAverage(s, hash32(static_cast<std::uint32_t>(p) + 3u),
+                                                [&](std::span<const double> u, std::span<dvec3> colors) {
+                                                  for (std::size_t i = 0; i < u.size(); ++i) {
+                                                    colors[i] = u[i] > a && u[i] < b ? block : wall;
+                                                  }
+                                                });
+    const dvec3 truth = wall + (block - wall) * (b - a);
+    for (int c = 0; c < 3; ++c) {
+      const double err = e.color[c] - truth[c];
+      err2[c] += err * err;
+      se2[c] += e.stderr[c] * e.stderr[c];
+      within[c] += std::abs(err) <= 2.0 * e.stderr[c] + 1e-12;
+    }
+    EXPECT_EQ(e.stderr.g, 0.0) << "green never changes: nothing to be wrong about";
+    EXPECT_NEAR(e.color.g, 0.5, 1e-12);
+  }
+  for (int c : {0, 2}) {
+    const double ratio = std::sqrt(se2[c] / err2[c]), coverage = double(within[c]) / points;
+    std::cout << "[ measured ] channel " << c << ": within 2 sigma " << coverage << ", rms stderr / rms error "
+              << ratio << "\n";
+    EXPECT_NEAR(ratio, 1.0, 0.2) << "channel " << c;
+    EXPECT_NEAR(coverage, 0.936, 0.04) << "channel " << c;
+  }
 }
 
 TEST(MbEstimator, TimesCoverTheShutterAndDifferPerPixel) {

@@ -354,8 +354,8 @@ TEST(MbIntegrator, StandardErrorIsHonest) {
   // lies within two reported standard errors. Were the 16 replicate means normal, error /
   // stderr would follow Student's t with 15 degrees of freedom: P(|t| < 2) = 0.936. They are
   // not quite (a single edge leaves one random stratum per replicate: two values), which the
-  // floor in quadrature makes up for (mb_estimator.h); the ratio of the rms reported stderr to
-  // the rms true error says whether the variance is right on average.
+  // floor for agreeing replicates makes up for (mb_estimator.h); the ratio of the rms reported
+  // stderr to the rms true error says whether the variance is right on average.
   SlidingQuad q;
   q.height = 96;
   q.tilt = 0.1;
@@ -385,8 +385,12 @@ TEST(MbIntegrator, StandardErrorIsHonest) {
 
 TEST(MbIntegrator, AdaptiveSamplesReachTheTargetOrTheBudget) {
   // Pixels no moving geometry can reach take one ray; pixels it might reach but nothing
-  // crosses stop where the unseen-event floor meets the target (sqrt(.5)/n <= 0.002 at
-  // n = 512); the moving block's edges need more; every pixel ends at the target or the budget.
+  // crosses stop where the resolution floor meets the target (sqrt(16 / 6) / n <= 0.002 at
+  // n = 1024), the block's edges at 512 or more (stratified, their error falls as 1 / n too,
+  // and their floor is lower). Each
+  // half of a pixel's replicates stops
+  // within sqrt(2) of the target and is read where the other stopped (stopping_rule.h), so a
+  // pixel whose halves stopped apart claims up to about 1.6 times the target.
   Scene scene = loadScene("cornell-box");
   scene.resolution = {48, 27};
   MbSettings s;
@@ -395,26 +399,28 @@ TEST(MbIntegrator, AdaptiveSamplesReachTheTargetOrTheBudget) {
   const Rendered r(scene, s);
   auto se = r.blurred.image.channel(mbchannel::kStderr);
   auto n = r.blurred.image.channel(mbchannel::kSamples);
-  int still = 0, floor = 0, more = 0;
+  int still = 0, integrated = 0;
   for (std::size_t i = 0; i < se.size(); ++i) {
     still += n[i] == 1.0f;
-    floor += n[i] == 512.0f;
-    more += n[i] > 512.0f;
+    integrated += n[i] > 1.0f;
+    if (n[i] > 1.0f) {
+      // The floor of replicates that saw an edge is 0.53 of the unit step's (mb_estimator.h).
+      EXPECT_GE(n[i], 512.0f) << "no pixel stops before its floor meets the target";
+    }
     if (n[i] == 1.0f) {
       EXPECT_EQ(se[i], 0.0f);
     }
     if (n[i] < 4096.0f) {
-      EXPECT_LE(se[i], s.targetStderr) << "pixel " << i;
+      EXPECT_LE(se[i], 1.6 * s.targetStderr) << "pixel " << i;
     }
     for (int c = 0; c < 3; ++c) EXPECT_LE(r.blurred.image.channel(mbchannel::kStderrChannel[c])[i], se[i]);
   }
   EXPECT_EQ(static_cast<std::uint64_t>(still), r.blurred.stats.stillPixels);
   EXPECT_GT(still, static_cast<int>(se.size()) / 2);
-  EXPECT_GT(floor, 20) << "the block's swept box holds pixels nothing crosses";
-  EXPECT_GT(more, 20) << "the moving block's edges need more than the floor's 512";
+  EXPECT_GT(integrated, 40) << "the block's swept box holds pixels it may cross";
   // One center ray per pixel decides whether it is still; integrated pixels then add theirs.
-  const auto integrated = static_cast<std::uint64_t>(std::accumulate(n.begin(), n.end(), 0.0)) - still;
-  EXPECT_EQ(r.blurred.stats.rays, se.size() + integrated);
+  const auto rays = static_cast<std::uint64_t>(std::accumulate(n.begin(), n.end(), 0.0)) - still;
+  EXPECT_EQ(r.blurred.stats.rays, se.size() + rays);
 }
 
 TEST(MbIntegrator, StillPixelsAreWhatIntegratingThemGives) {
@@ -434,7 +440,7 @@ TEST(MbIntegrator, StillPixelsAreWhatIntegratingThemGives) {
       ++checked;
       const MbEstimate e = mb.estimate(x + 0.5, y + 0.5, MotionBlurIntegrator::pixelSeed(s.seed, x, y));
       for (int c = 0; c < 3; ++c) ASSERT_EQ(static_cast<float>(e.color[c]), r.color(c, x, y)) << x << "," << y;
-      ASSERT_EQ(e.maxStderr(), std::sqrt(0.5) / e.samples) << "nothing crossed it in any sample";
+      ASSERT_NEAR(e.maxStderr(), std::sqrt(s.replicates / 6.0) / e.samples, 1e-12) << "nothing crossed it in any sample";
     }
   }
   EXPECT_GT(checked, 64 * 36 / 2);

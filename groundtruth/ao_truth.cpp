@@ -1,5 +1,7 @@
 #include "groundtruth/ao_truth.h"
 
+#include <optional>
+
 #include "core/content_hash.h"
 #include "core/memory_estimate.h"
 #include "groundtruth/gbuffer.h"
@@ -20,7 +22,7 @@ std::string aoTruthKey(const Scene& scene, const AoSettings& s, std::size_t radi
 }
 
 AoTruth computeAoTruth(const RayScene& rays, const AoSettings& settings, AoReference reference,
-                       const GroundTruthCache* cache) {
+                       const GroundTruthCache* cache, const Image* gbuffer) {
   requireMemory(aoTruthMemory(rays.scene().resolution, settings.radii.size(), settings.maxSamples,
                               reference == AoReference::HeightField));  // refused up front
   const Scene& scene = rays.scene();
@@ -38,11 +40,12 @@ AoTruth computeAoTruth(const RayScene& rays, const AoSettings& settings, AoRefer
       return truth;
     }
   }
+  std::optional<Image> rendered;
+  if (!gbuffer) gbuffer = &rendered.emplace(renderGBuffer(rays));
   if (reference == AoReference::RayTraced) {
-    truth.result = AmbientOcclusionIntegrator(rays, settings).render();
+    truth.result = AmbientOcclusionIntegrator(rays, settings).render(*gbuffer);
   } else {
-    const Image gbuffer = renderGBuffer(rays);
-    truth.result = HeightFieldAo(gbuffer, scene, settings).render();
+    truth.result = HeightFieldAo(*gbuffer, scene, settings).render();
   }
   if (cache) {
     for (std::size_t j = 0; j < settings.radii.size(); ++j) {

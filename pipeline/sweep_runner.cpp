@@ -127,10 +127,10 @@ class PlanRunner {
     const AoTruthJob& job = plan_.aoTruths[t];
     const Scene& scene = plan_.scenes[job.scene].scene;
     Stopwatch watch;
-    const AoTruth truth = computeAoTruth(rays, job.settings, AoReference::RayTraced, &session_.cache);
+    const AoTruth truth = computeAoTruth(rays, job.settings, AoReference::RayTraced, &session_.cache, &gbuffer);
     std::optional<AoTruth> heightField;
     if (!job.heightFieldKeys.empty()) {
-      heightField = computeAoTruth(rays, job.settings, AoReference::HeightField, &session_.cache);
+      heightField = computeAoTruth(rays, job.settings, AoReference::HeightField, &session_.cache, &gbuffer);
     }
     (truth.fromCache ? outcome_.truthReused : outcome_.truthComputed) += 1;
     if (heightField) (heightField->fromCache ? outcome_.truthReused : outcome_.truthComputed) += 1;

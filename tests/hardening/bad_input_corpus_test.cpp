@@ -174,7 +174,7 @@ void prepare(const Case& c, const fs::path& base) {
 std::string verbArguments(const std::string& verb) {
   if (verb == "gbuffer") return "--resolution 16 9";
   // The fewest samples the settings allow: the corpus tests the input, not the estimator.
-  return "--no-cache --min-samples 2 --max-samples 2 --replicates 2 --resolution 16 9";
+  return "--no-cache --min-samples 4 --max-samples 4 --replicates 4 --resolution 16 9";
 }
 
 class BadInput : public ::testing::TestWithParam<Case> {};

@@ -45,7 +45,10 @@ int stepsWith(const SweepSpec& spec, const RunOptions& options, const std::strin
 // The cache's truth entry of `kind` ("ao" or "mb").
 fs::path truthEntry(const fs::path& cache, const std::string& kind) {
   for (const auto& e : fs::recursive_directory_iterator(cache)) {
-    if (e.path().extension() == ".exr" && readExr(e.path()).metadata().at("kind") == kind) return e.path();
+    if (e.path().extension() != ".exr") continue;
+    // The store also keeps each row's shader output (cache/outputs): those have no truth kind.
+    const auto meta = readExr(e.path()).metadata();
+    if (const auto it = meta.find("kind"); it != meta.end() && it->second == kind) return e.path();
   }
   return {};
 }

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/file_name.h"
 #include "core/image_io.h"
+#include "pipeline/row_store.h"
 
 namespace fxt {
 
@@ -17,47 +18,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-json cellJson(const Cell& cell) {
-  return std::visit(
-      [](const auto& v) -> json {
-        using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, double>) {
-          if (std::isnan(v)) return nullptr;
-          if (std::isinf(v)) return v > 0 ? "inf" : "-inf";  // kept exact: PSNR of a perfect match
-          return v;
-        } else {
-          return v;
-        }
-      },
-      cell);
-}
-
-ResultRow rowOf(const json& cells, const std::string& where) {
-  if (!cells.is_array()) throw makeError("{}: expected a list of [column, value] pairs", where);
-  ResultRow row;
-  for (const auto& c : cells) {
-    if (!c.is_array() || c.size() != 2 || !c[0].is_string()) throw makeError("{}: a cell is not [column, value]", where);
-    const std::string name = c[0].get<std::string>();
-    const json& v = c[1];
-    if (v.is_boolean()) {
-      row.set(name, v.get<bool>());
-    } else if (v.is_number_integer()) {
-      row.set(name, v.get<std::int64_t>());
-    } else if (v.is_number()) {
-      row.set(name, v.get<double>());
-    } else if (v.is_null()) {
-      row.set(name, std::numeric_limits<double>::quiet_NaN());
-    } else if (v.is_string() && (v == "inf" || v == "-inf") && name.find('.') != std::string::npos) {
-      row.set(name, v == "inf" ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity());
-    } else if (v.is_string()) {
-      row.set(name, v.get<std::string>());
-    } else {
-      throw makeError("{}: {}: unexpected value {}", where, name, v.dump());
-    }
-  }
-  return row;
-}
 
 // Size, channel names (sorted: EXR keeps its own order) and pixel bits: what the gate compares.
 std::string pixelChecksum(const Image& image) {
@@ -70,12 +30,6 @@ std::string pixelChecksum(const Image& image) {
     h.text(name).bytes(plane.data(), plane.size_bytes());
   }
   return h.hex();
-}
-
-json rowJson(const ResultRow& row) {
-  json cells = json::array();
-  for (const auto& [name, cell] : row.cells()) cells.push_back(json::array({name, cellJson(cell)}));
-  return cells;
 }
 
 }  // namespace
@@ -119,7 +73,11 @@ Baseline loadBaseline(const fs::path& folder) {
       throw makeError("{}: expected row, image and image_checksum", where);
     }
     BaselineEntry entry;
-    entry.row = rowOf(e["row"], where);
+    try {
+      entry.row = rowFromJson(e["row"]);
+    } catch (const std::exception& ex) {
+      throw makeError("{}: row: {}", where, ex.what());
+    }
     entry.image = e["image"].get<std::string>();
     entry.imageChecksum = e["image_checksum"].get<std::string>();
     // Image names come from the file: names are never paths outside the folder.
@@ -172,7 +130,7 @@ void BaselineWriter::keep(const Baseline& previous, const fs::path& previousFold
 void BaselineWriter::commit(const json& meta) {
   json entries = json::array();
   for (const auto& [id, e] : entries_) {
-    entries.push_back({{"id", id}, {"row", rowJson(e.row)}, {"image", e.image}, {"image_checksum", e.imageChecksum}});
+    entries.push_back({{"id", id}, {"row", rowToJson(e.row)}, {"image", e.image}, {"image_checksum", e.imageChecksum}});
   }
   const json doc = {{"format", kBaselineFormat}, {"meta", meta}, {"entries", entries}};
   writeTextAtomically(folder_ / "baseline.json", doc.dump(1) + "\n");

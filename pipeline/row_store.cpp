@@ -20,8 +20,6 @@ namespace fxt {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-namespace {
-
 ResultRow rowFromJson(const json& cells) {
   if (!cells.is_array()) throw std::runtime_error("\"row\" is not a list of cells");
   ResultRow row;
@@ -73,8 +71,6 @@ json rowToJson(const ResultRow& row) {
   }
   return cells;
 }
-
-}  // namespace
 
 RowStore::RowStore(fs::path folder) : folder_(std::move(folder)) {
   std::error_code ec;

@@ -6,6 +6,8 @@
 // share one store without locks.
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -13,6 +15,12 @@
 #include "pipeline/result_table.h"
 
 namespace fxt {
+
+// A row as JSON, [[column, value], ...] in column order, exactly: NaN as null, infinities as
+// {"double": "inf" | "-inf"}. The row store and the gate's baselines share it. rowFromJson
+// throws std::runtime_error saying what is wrong (callers add where).
+nlohmann::json rowToJson(const ResultRow& row);
+ResultRow rowFromJson(const nlohmann::json& cells);
 
 class RowStore {
  public:
@@ -30,8 +38,8 @@ class RowStore {
   // `key` is alphanumeric (a ContentHash).
   [[nodiscard]] std::filesystem::path pathFor(const std::string& key) const;
 
-  // The hash of the format, the key and every cell (name, type, value bits; a non-finite
-  // number counts as "no value", as the JSON stores it).
+  // The hash of the format, the key and every cell (name, type, value bits; NaN counts as
+  // "no value", as the JSON stores it).
   static std::string checksum(const std::string& key, const ResultRow& row);
 
  private:

@@ -1,17 +1,20 @@
 // AO ground truth: the integrator's rays/s against bare loops of Embree occlusion queries over
 // the same rays (single rays, packets of 8 and of 16: the achievable limit), measured in the
-// same iteration so the machine's load cancels out of the ratio; and the time to reach a
-// per-pixel standard error of 0.005 with Owen-Sobol and random sampling.
+// same iteration so the machine's load cancels out of the ratio; the height-field reference
+// against the truth; and the time to reach a per-pixel standard error of 0.005 with Owen-Sobol
+// and random sampling.
 #include <benchmark/benchmark.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
 
 #include "core/error.h"
 #include "core/timer.h"
 #include "groundtruth/ao_integrator.h"
 #include "groundtruth/gbuffer.h"
+#include "groundtruth/heightfield_ao.h"
 #include "scenes/scene_library.h"
 
 namespace fxt {
@@ -159,6 +162,47 @@ void AoRaysVsBare(benchmark::State& state) {
   state.counters["packet_width"] = width == 0 ? (f.rays->native16() ? 16 : 8) : width;
 }
 
+// The height-field reference against the ray-traced truth it sits beside in every sweep, at
+// the same settings (cornell-box's three radii, the pipeline's target), on the same G-buffer,
+// in the same iteration: Embree against the occluder's boundary, and (`march`: slow, 10x) the
+// half-pixel march it replaced.
+void HeightFieldVsTruth(benchmark::State& state) {
+  const bool march = state.range(0) != 0;
+  Scene scene = loadScene("cornell-box");
+  scene.resolution = {640, 360};
+  EmbreeDevice device;
+  const RayScene rays(scene, device);
+  const Image gbuffer = renderGBuffer(rays);
+  AoSettings s;
+  s.radii = scene.effects.aoRadii;
+  s.targetStderr = 0.01;
+  double truth = 0, mesh = 0, marched = 0;
+  std::uint64_t truthRays = 0, meshRays = 0;
+  for (auto _ : state) {
+    Stopwatch w;
+    truthRays = AmbientOcclusionIntegrator(rays, s).render(gbuffer).stats.rays;
+    truth += w.seconds();
+    w.restart();
+    meshRays = HeightFieldAo(gbuffer, scene, s).render().stats.rays;  // the mesh build included
+    mesh += w.seconds();
+    if (march) {
+      w.restart();
+      (void)HeightFieldAo(gbuffer, scene, s, HeightFieldAo::Method::March).render();
+      marched += w.seconds();
+    }
+  }
+  const double it = static_cast<double>(state.iterations());
+  state.counters["truth_s"] = truth / it;
+  state.counters["heightfield_s"] = mesh / it;
+  state.counters["heightfield/truth"] = mesh / truth;
+  state.counters["truth_rays"] = static_cast<double>(truthRays);
+  state.counters["heightfield_rays"] = static_cast<double>(meshRays);
+  if (march) {
+    state.counters["march_s"] = marched / it;
+    state.counters["march/truth"] = marched / truth;
+  }
+}
+
 void AoToStderr(benchmark::State& state, AoSampler sampler) {
   Scene scene = loadScene("suzanne");
   scene.resolution = {640, 360};
@@ -175,22 +219,30 @@ void AoToStderr(benchmark::State& state, AoSampler sampler) {
   for (auto _ : state) result = ao.render(gbuffer);
   auto se = result.images[0].channel(aochannel::kStderr);
   auto ns = result.images[0].channel(aochannel::kSamples);
-  double worst = 0.0, samples = 0.0;
-  int pixels = 0;
+  std::vector<double> ses;
+  double samples = 0.0;
+  int atTarget = 0;
   for (std::size_t i = 0; i < se.size(); ++i) {
     if (ns[i] == 0.0f) continue;
-    worst = std::max(worst, double(se[i]));
+    ses.push_back(se[i]);
     samples += ns[i];
-    ++pixels;
+    atTarget += se[i] <= s.targetStderr;
   }
+  std::sort(ses.begin(), ses.end());
+  const double pixels = static_cast<double>(ses.size());
   state.counters["rays"] = static_cast<double>(result.stats.rays);
   state.counters["rays/s"] = static_cast<double>(result.stats.rays) / result.stats.seconds;
   state.counters["mean_spp"] = samples / pixels;
-  state.counters["max_stderr"] = worst;
+  // Each half of the replicates stops at sqrt(2) of the target and is read where the other
+  // stopped, so a few pixels end above it (stopping_rule.h): how many, and how far.
+  state.counters["at_target"] = atTarget / pixels;
+  state.counters["p99_stderr"] = ses[static_cast<std::size_t>(0.99 * (pixels - 1))];
+  state.counters["max_stderr"] = ses.back();
 }
 
 // (packet width: 0 = native, 8, 16; single-ray loop too)
 BENCHMARK(AoRaysVsBare)->Args({0, 1})->Args({8, 0})->Args({16, 0})->Unit(benchmark::kSecond)->UseRealTime()->Iterations(3);
+BENCHMARK(HeightFieldVsTruth)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(AoToStderr, owen_sobol, AoSampler::OwenSobol)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(AoToStderr, random, AoSampler::Random)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 

@@ -273,6 +273,14 @@ FXT_LANES_INLINE void random2Lanes(const U32x16& seed, const U32x16& index, Samp
 
 constexpr U32x16 kIota = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
 
+// Seeds and indices of a batch split at lane `split` between two sequences, in registers.
+FXT_LANES_INLINE void splitLanes(std::uint32_t seedA, std::uint32_t firstA, std::uint32_t seedB,
+                                 std::uint32_t firstB, int split, U32x16& seed, U32x16& index) {
+  const U32x16 inA = kIota < static_cast<std::uint32_t>(split);  // all ones where true
+  seed = (inA & seedA) | (~inA & seedB);
+  index = (inA & (kIota + firstA)) | (~inA & (kIota - static_cast<std::uint32_t>(split) + firstB));
+}
+
 }  // namespace
 
 __attribute__((target_clones("default", "avx2", "avx512f")))
@@ -283,6 +291,22 @@ void owenSobol2(const SampleLanes& lanes, SampleBits& out) {
 __attribute__((target_clones("default", "avx2", "avx512f")))
 void owenSobol2(std::uint32_t seed, std::uint32_t first, SampleBits& out) {
   owenSobol2Lanes(U32x16{} + seed, kIota + first, out);
+}
+
+__attribute__((target_clones("default", "avx2", "avx512f")))
+void owenSobol2(std::uint32_t seedA, std::uint32_t firstA, std::uint32_t seedB, std::uint32_t firstB, int split,
+                SampleBits& out) {
+  U32x16 seed, index;
+  splitLanes(seedA, firstA, seedB, firstB, split, seed, index);
+  owenSobol2Lanes(seed, index, out);
+}
+
+__attribute__((target_clones("default", "avx2", "avx512f")))
+void random2(std::uint32_t seedA, std::uint32_t firstA, std::uint32_t seedB, std::uint32_t firstB, int split,
+             SampleBits& out) {
+  U32x16 seed, index;
+  splitLanes(seedA, firstA, seedB, firstB, split, seed, index);
+  random2Lanes(seed, index, out);
 }
 
 __attribute__((target_clones("default", "avx2", "avx512f")))

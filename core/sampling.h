@@ -83,6 +83,12 @@ void random2(const SampleLanes& lanes, SampleBits& out);
 // input to write and read back, the estimators' common case.
 void owenSobol2(std::uint32_t seed, std::uint32_t first, SampleBits& out);
 void random2(std::uint32_t seed, std::uint32_t first, SampleBits& out);
+// Lanes [0, split) are samples [firstA, ...) of sequence seedA, the rest samples [firstB, ...)
+// of seedB: a batch that runs from the end of one replicate into the next.
+void owenSobol2(std::uint32_t seedA, std::uint32_t firstA, std::uint32_t seedB, std::uint32_t firstB, int split,
+                SampleBits& out);
+void random2(std::uint32_t seedA, std::uint32_t firstA, std::uint32_t seedB, std::uint32_t firstB, int split,
+             SampleBits& out);
 
 enum class HemisphereMap { Cosine, Uniform };  // cosineHemisphere / uniformHemisphere
 // Unit directions, in float, of the lanes' points mapped to the hemisphere and turned into the

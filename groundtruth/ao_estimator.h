@@ -67,24 +67,38 @@ class AoEstimator {
 
     const int perReplicateMax = std::max(1, s_.maxSamples / s_.replicates);
     int done = 0;
-    int target = std::min(perReplicateMax, (s_.minSamples + s_.replicates - 1) / s_.replicates);
+    int target = CrossFitStopping::firstRound(s_.replicates, s_.minSamples, s_.maxSamples, s_.targetStderr);
     while (true) {
-      // One round: samples [done, target) of every replicate, 16 to a batch. When the round
-      // is a multiple of 16 per replicate (always, from the default 32), each batch is 16
-      // consecutive samples of one replicate; else lanes are packed replicate-major and a
-      // batch may span replicates (each lane carries its own sequence). The samples are the
-      // same either way.
-      if ((target - done) % kSampleLanes == 0) {
-        for (std::size_t k = 0; k < K; ++k) {
-          for (int i = done; i < target; i += kSampleLanes) {
+      // One round: samples [done, target) of every replicate, replicate-major, 16 to a batch.
+      // From 16 a replicate, a batch holds one replicate's consecutive samples or runs from
+      // the end of one into the start of the next; smaller rounds pack lanes one by one
+      // (each lane carries its own sequence). The samples are the same either way.
+      const int round = target - done;
+      if (round >= kSampleLanes) {
+        std::size_t k = 0;
+        int i = done;
+        while (k < K) {
+          const int left = target - i;
+          if (left >= kSampleLanes || k + 1 == K) {
+            const int count = std::min(left, kSampleLanes);
             if (s_.sampler == AoSampler::OwenSobol) {
               owenSobol2(seeds_[k], static_cast<std::uint32_t>(i), bits_);
             } else {
               random2(seeds_[k], static_cast<std::uint32_t>(i), bits_);
             }
-            std::fill(owner_, owner_ + kSampleLanes, static_cast<int>(k));
-            traceBatch(kSampleLanes, true, basis, hitDistances);
+            traceBatch(count, count, static_cast<int>(k), static_cast<int>(k), basis, hitDistances);
+            i += count;
+          } else {
+            if (s_.sampler == AoSampler::OwenSobol) {
+              owenSobol2(seeds_[k], static_cast<std::uint32_t>(i), seeds_[k + 1], static_cast<std::uint32_t>(done), left, bits_);
+            } else {
+              random2(seeds_[k], static_cast<std::uint32_t>(i), seeds_[k + 1], static_cast<std::uint32_t>(done), left, bits_);
+            }
+            traceBatch(kSampleLanes, left, static_cast<int>(k), static_cast<int>(k + 1), basis, hitDistances);
+            ++k;
+            i = done + (kSampleLanes - left);
           }
+          if (i == target) ++k, i = done;
         }
       } else {
         int lane = 0;
@@ -95,14 +109,14 @@ class AoEstimator {
             owner_[lane] = static_cast<int>(k);
             if (++lane == kSampleLanes) {
               sampleLanes();
-              traceBatch(lane, false, basis, hitDistances);
+              traceLanes(lane, basis, hitDistances);
               lane = 0;
             }
           }
         }
         if (lane > 0) {
           sampleLanes();
-          traceBatch(lane, false, basis, hitDistances);
+          traceLanes(lane, basis, hitDistances);
         }
       }
       done = target;
@@ -140,26 +154,36 @@ class AoEstimator {
     }
   }
 
-  // bits_ holds the batch's points and owner_ their replicates (all one if `oneReplicate`).
+  // bits_ holds the batch's points: lanes [0, split) of replicate a, [split, count) of b.
   template <typename HitDistances>
-  void traceBatch(int count, bool oneReplicate, const glm::mat3& basis, HitDistances& hitDistances) {
+  void traceBatch(int count, int split, int a, int b, const glm::mat3& basis, HitDistances& hitDistances) {
     hemisphereDirections(map_, bits_, basis, directions_);
     hitDistances(static_cast<const DirectionLanes&>(directions_), count, distances_);
     if (hardOneRadius_) {
-      if (oneReplicate) {
-        int open = 0;
-        for (int l = 0; l < kSampleLanes; ++l) open += distances_[l] >= rmax_ ? 1 : 0;
-        sums_[static_cast<std::size_t>(owner_[0])] += open;
-        return;
+      int openA = 0, openB = 0;
+      for (int l = 0; l < kSampleLanes; ++l) {
+        const int open = l < count && distances_[l] >= rmax_ ? 1 : 0;
+        (l < split ? openA : openB) += open;
       }
-      for (int l = 0; l < count; ++l) sums_[static_cast<std::size_t>(owner_[l])] += distances_[l] >= rmax_ ? 1.0 : 0.0;
+      sums_[static_cast<std::size_t>(a)] += openA;
+      sums_[static_cast<std::size_t>(b)] += openB;
       return;
     }
+    for (int l = 0; l < count; ++l) accumulate(l < split ? a : b, distances_[l]);
+  }
+
+  // bits_ holds lanes_'s points, owner_ their replicates.
+  template <typename HitDistances>
+  void traceLanes(int count, const glm::mat3& basis, HitDistances& hitDistances) {
+    hemisphereDirections(map_, bits_, basis, directions_);
+    hitDistances(static_cast<const DirectionLanes&>(directions_), count, distances_);
+    for (int l = 0; l < count; ++l) accumulate(owner_[l], distances_[l]);
+  }
+
+  void accumulate(int replicate, float distance) {
     const std::size_t R = s_.radii.size();
-    for (int l = 0; l < count; ++l) {
-      double* sums = &sums_[static_cast<std::size_t>(owner_[l]) * R];
-      for (std::size_t j = 0; j < R; ++j) sums[j] += aoContribution(s_.weighting, distances_[l], s_.radii[j]);
-    }
+    double* sums = &sums_[static_cast<std::size_t>(replicate) * R];
+    for (std::size_t j = 0; j < R; ++j) sums[j] += aoContribution(s_.weighting, distance, s_.radii[j]);
   }
 
   AoSettings s_;

@@ -47,10 +47,11 @@ MbEstimate estimateShutterAverage(const MbSettings& s, std::uint32_t pixelSeed, 
 
   const int perReplicateMax = std::max(1, s.maxSamples / s.replicates);
   int done = 0;
-  int target = std::min(perReplicateMax, (s.minSamples + s.replicates - 1) / s.replicates);
+  int target = CrossFitStopping::firstRound(s.replicates, s.minSamples, s.maxSamples, s.targetStderr);
   while (true) {
     // One round: samples [done, target) of every replicate, replicate-major. Owen-Sobol's
-    // first 2^k points of a replicate fall one in each 1/2^k of the shutter; doubling keeps that.
+    // first 2^k points of a replicate fall one in each 1/2^k of the shutter, its first
+    // 3 2^k three in each; doubling keeps that.
     const auto perReplicate = static_cast<std::size_t>(target - done);
     fractions.clear();
     for (std::size_t k = 0; k < replicates; ++k) {

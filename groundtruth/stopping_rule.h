@@ -93,6 +93,23 @@ class CrossFitStopping {
   [[nodiscard]] double value(int channel) const { return value_[static_cast<std::size_t>(channel)]; }
   [[nodiscard]] double stderr(int channel) const { return error_[static_cast<std::size_t>(channel)]; }
 
+  // Samples per replicate in the first round: at least minSamples / replicates, stretched by
+  // less than 2x so that a doubling of it lands just past the count at which a half's floor
+  // (of the unit step) first meets the target. With plain doubling from 4, a 0.005 target
+  // would stop open pixels at 32 per replicate where 21 suffice: 6, 12, 24 gets there.
+  // (Counts 3 or 5 times a power of two are unions of Sobol nets: as stratified as 2^k.)
+  static int firstRound(int replicates, int minSamples, int maxSamples, double target) {
+    const int perReplicateMax = std::max(1, maxSamples / replicates);
+    const int base = std::min(perReplicateMax, (minSamples + replicates - 1) / replicates);
+    if (!(target > 0.0)) return base;
+    const double need = 1.0 / (std::sqrt(2.0) * target * std::sqrt(6.0 * (replicates / 2)));
+    if (need <= base) return base;
+    int doublings = 0;
+    while (static_cast<double>(base) * (1 << (doublings + 1)) < need && doublings < 30) ++doublings;
+    const int m0 = static_cast<int>(std::ceil(need / (1 << doublings)));
+    return std::min(perReplicateMax, std::max(base, m0));
+  }
+
   // The resolution floor of the mean of `replicates` replicates of m samples each:
   // range / (m sqrt(6 replicates)), 1.63 / N for 16 replicates of N / 16 samples.
   static double resolutionFloor(int replicates, int m, double range) {

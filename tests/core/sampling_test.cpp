@@ -139,6 +139,27 @@ TEST(SampleLanes, ConsecutiveBatchesAreTheLaneBatches) {
   }
 }
 
+TEST(SampleLanes, SplitBatchesAreTheLaneBatches) {
+  for (int split : {1, 5, 15}) {
+    SampleLanes lanes;
+    for (int l = 0; l < kSampleLanes; ++l) {
+      lanes.seed[l] = l < split ? 11u : 12u;
+      lanes.index[l] = l < split ? 40u + static_cast<std::uint32_t>(l) : 7u + static_cast<std::uint32_t>(l - split);
+    }
+    SampleBits a, b, c, d;
+    owenSobol2(lanes, a);
+    owenSobol2(11u, 40u, 12u, 7u, split, b);
+    random2(lanes, c);
+    random2(11u, 40u, 12u, 7u, split, d);
+    for (int l = 0; l < kSampleLanes; ++l) {
+      for (int dim = 0; dim < 2; ++dim) {
+        EXPECT_EQ(a.u[dim][l], b.u[dim][l]) << split << " " << l;
+        EXPECT_EQ(c.u[dim][l], d.u[dim][l]) << split << " " << l;
+      }
+    }
+  }
+}
+
 TEST(SampleLanes, RandomBatchIsTheScalarSequenceBitForBit) {
   for (std::uint32_t batch = 0; batch < 2000; ++batch) {
     const SampleLanes lanes = mixedLanes(batch);

@@ -66,13 +66,15 @@ TEST(AoEstimator, AdaptiveSamplingStopsAtTheTargetOrTheBudget) {
   s.maxSamples = 128;
   const AoEstimate capped = estimateAo(s, 5, wall);
   EXPECT_EQ(capped.samples, 128);
-  // Nothing in the way: stops as soon as the resolution floor sqrt(16 / 6) / n meets the
-  // target (both halves see the same floor).
+  // Nothing in the way: stops as soon as the resolution floor meets the target: a half's
+  // floor 1 / (m sqrt(48)) within sqrt(2) of 0.004 from m = 25.5 on, so the rounds are
+  // stretched to 7, 14, 28 per replicate (CrossFitStopping::firstRound). The floor of both
+  // halves together is sqrt(16 / 6) / n.
   s.maxSamples = 4096;
   const AoEstimate open = estimateAo(s, 5, wallOracle(2.0));
   EXPECT_EQ(open.visibility[0], 1.0);
-  EXPECT_EQ(open.samples, 512);  // 1.63 / 256 = 0.0064 > 0.004 >= 1.63 / 512
-  EXPECT_NEAR(open.stderr[0], std::sqrt(16.0 / 6.0) / 512, 1e-15);
+  EXPECT_EQ(open.samples, 16 * 28);
+  EXPECT_NEAR(open.stderr[0], std::sqrt(16.0 / 6.0) / (16 * 28), 1e-15);
 }
 
 }  // namespace

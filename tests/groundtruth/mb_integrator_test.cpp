@@ -385,9 +385,9 @@ TEST(MbIntegrator, StandardErrorIsHonest) {
 
 TEST(MbIntegrator, AdaptiveSamplesReachTheTargetOrTheBudget) {
   // Pixels no moving geometry can reach take one ray; pixels it might reach but nothing
-  // crosses stop where the resolution floor meets the target (sqrt(16 / 6) / n <= 0.002 at
-  // n = 1024), the block's edges at 512 or more (stratified, their error falls as 1 / n too,
-  // and their floor is lower). Each
+  // crosses stop where the resolution floor meets the target (at n = 896: rounds of 7, 14,
+  // 28, 56 per replicate), the block's edges at 448 or more (stratified, their error falls as
+  // 1 / n too, and their floor is lower). Each
   // half of a pixel's replicates stops
   // within sqrt(2) of the target and is read where the other stopped (stopping_rule.h), so a
   // pixel whose halves stopped apart claims up to about 1.6 times the target.
@@ -405,7 +405,7 @@ TEST(MbIntegrator, AdaptiveSamplesReachTheTargetOrTheBudget) {
     integrated += n[i] > 1.0f;
     if (n[i] > 1.0f) {
       // The floor of replicates that saw an edge is 0.53 of the unit step's (mb_estimator.h).
-      EXPECT_GE(n[i], 512.0f) << "no pixel stops before its floor meets the target";
+      EXPECT_GE(n[i], 448.0f) << "no pixel stops before its floor meets the target";
     }
     if (n[i] == 1.0f) {
       EXPECT_EQ(se[i], 0.0f);

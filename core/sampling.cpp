@@ -1,5 +1,6 @@
 #include "core/sampling.h"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstring>
@@ -273,6 +274,21 @@ FXT_LANES_INLINE void random2Lanes(const U32x16& seed, const U32x16& index, Samp
 
 constexpr U32x16 kIota = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
 
+// Seeds and indices of a batch of a round of m samples per sequence, in registers: p / m in
+// float (exact: p and m are under 2^16, and (p + 0.5) / m is at least 0.5 / m from an integer,
+// far above the product's rounding).
+FXT_LANES_INLINE void roundLanes(const std::uint32_t* seeds, int sequences, int first, int m, std::uint32_t done,
+                                 U32x16& seed, U32x16& index) {
+  using F32x16 = float __attribute__((vector_size(64)));
+  using I32x16 = std::int32_t __attribute__((vector_size(64)));
+  const U32x16 p = kIota + static_cast<std::uint32_t>(first);
+  const F32x16 fp = __builtin_convertvector(reinterpret_cast<const I32x16&>(p), F32x16);
+  const I32x16 ki = __builtin_convertvector((fp + 0.5f) * (1.0f / static_cast<float>(m)), I32x16);
+  const U32x16 k = reinterpret_cast<const U32x16&>(ki);
+  index = p - k * static_cast<std::uint32_t>(m) + done;
+  for (int l = 0; l < kSampleLanes; ++l) seed[l] = seeds[std::min(k[l], static_cast<std::uint32_t>(sequences - 1))];
+}
+
 // Seeds and indices of a batch split at lane `split` between two sequences, in registers.
 FXT_LANES_INLINE void splitLanes(std::uint32_t seedA, std::uint32_t firstA, std::uint32_t seedB,
                                  std::uint32_t firstB, int split, U32x16& seed, U32x16& index) {
@@ -306,6 +322,20 @@ void random2(std::uint32_t seedA, std::uint32_t firstA, std::uint32_t seedB, std
              SampleBits& out) {
   U32x16 seed, index;
   splitLanes(seedA, firstA, seedB, firstB, split, seed, index);
+  random2Lanes(seed, index, out);
+}
+
+__attribute__((target_clones("default", "avx2", "avx512f")))
+void owenSobol2(const std::uint32_t* seeds, int sequences, int first, int m, std::uint32_t done, SampleBits& out) {
+  U32x16 seed, index;
+  roundLanes(seeds, sequences, first, m, done, seed, index);
+  owenSobol2Lanes(seed, index, out);
+}
+
+__attribute__((target_clones("default", "avx2", "avx512f")))
+void random2(const std::uint32_t* seeds, int sequences, int first, int m, std::uint32_t done, SampleBits& out) {
+  U32x16 seed, index;
+  roundLanes(seeds, sequences, first, m, done, seed, index);
   random2Lanes(seed, index, out);
 }
 

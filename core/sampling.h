@@ -83,6 +83,11 @@ void random2(const SampleLanes& lanes, SampleBits& out);
 // input to write and read back, the estimators' common case.
 void owenSobol2(std::uint32_t seed, std::uint32_t first, SampleBits& out);
 void random2(std::uint32_t seed, std::uint32_t first, SampleBits& out);
+// A batch of a round that takes samples [done, done + m) from each sequence of `seeds` in
+// turn: lane l is sample done + p % m of sequence seeds[p / m], p = first + l (m < 2^16,
+// p / m < seeds.size() for the lanes used; lanes past the end repeat the last sequence).
+void owenSobol2(const std::uint32_t* seeds, int sequences, int first, int m, std::uint32_t done, SampleBits& out);
+void random2(const std::uint32_t* seeds, int sequences, int first, int m, std::uint32_t done, SampleBits& out);
 // Lanes [0, split) are samples [firstA, ...) of sequence seedA, the rest samples [firstB, ...)
 // of seedB: a batch that runs from the end of one replicate into the next.
 void owenSobol2(std::uint32_t seedA, std::uint32_t firstA, std::uint32_t seedB, std::uint32_t firstB, int split,

@@ -71,8 +71,8 @@ class AoEstimator {
     while (true) {
       // One round: samples [done, target) of every replicate, replicate-major, 16 to a batch.
       // From 16 a replicate, a batch holds one replicate's consecutive samples or runs from
-      // the end of one into the start of the next; smaller rounds pack lanes one by one
-      // (each lane carries its own sequence). The samples are the same either way.
+      // the end of one into the start of the next; smaller rounds put several replicates in
+      // a batch (each lane carries its own sequence). The samples are the same either way.
       const int round = target - done;
       if (round >= kSampleLanes) {
         std::size_t k = 0;
@@ -101,22 +101,19 @@ class AoEstimator {
           if (i == target) ++k, i = done;
         }
       } else {
-        int lane = 0;
-        for (std::size_t k = 0; k < K; ++k) {
-          for (int i = done; i < target; ++i) {
-            lanes_.seed[lane] = seeds_[k];
-            lanes_.index[lane] = static_cast<std::uint32_t>(i);
-            owner_[lane] = static_cast<int>(k);
-            if (++lane == kSampleLanes) {
-              sampleLanes();
-              traceLanes(lane, basis, hitDistances);
-              lane = 0;
-            }
+        const int total = static_cast<int>(K) * round;
+        for (int first = 0; first < total; first += kSampleLanes) {
+          if (s_.sampler == AoSampler::OwenSobol) {
+            owenSobol2(seeds_.data(), s_.replicates, first, round, static_cast<std::uint32_t>(done), bits_);
+          } else {
+            random2(seeds_.data(), s_.replicates, first, round, static_cast<std::uint32_t>(done), bits_);
           }
-        }
-        if (lane > 0) {
-          sampleLanes();
-          traceLanes(lane, basis, hitDistances);
+          const int count = std::min(kSampleLanes, total - first);
+          for (int l = 0, k = first / round, r = first % round; l < count; ++l) {
+            owner_[l] = k;
+            if (++r == round) r = 0, ++k;
+          }
+          traceLanes(count, basis, hitDistances);
         }
       }
       done = target;
@@ -146,14 +143,6 @@ class AoEstimator {
     return s;
   }
 
-  void sampleLanes() {
-    if (s_.sampler == AoSampler::OwenSobol) {
-      owenSobol2(lanes_, bits_);
-    } else {
-      random2(lanes_, bits_);
-    }
-  }
-
   // bits_ holds the batch's points: lanes [0, split) of replicate a, [split, count) of b.
   template <typename HitDistances>
   void traceBatch(int count, int split, int a, int b, const glm::mat3& basis, HitDistances& hitDistances) {
@@ -172,7 +161,7 @@ class AoEstimator {
     for (int l = 0; l < count; ++l) accumulate(l < split ? a : b, distances_[l]);
   }
 
-  // bits_ holds lanes_'s points, owner_ their replicates.
+  // bits_ holds the batch's points, owner_ their replicates.
   template <typename HitDistances>
   void traceLanes(int count, const glm::mat3& basis, HitDistances& hitDistances) {
     hemisphereDirections(map_, bits_, basis, directions_);
@@ -194,7 +183,6 @@ class AoEstimator {
   std::vector<double> sums_;          // per replicate and radius
   std::vector<double> ranges_;
   CrossFitStopping stopping_;
-  SampleLanes lanes_{};
   int owner_[kSampleLanes] = {};      // the replicate of each lane
   SampleBits bits_{};
   DirectionLanes directions_{};

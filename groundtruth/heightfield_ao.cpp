@@ -14,6 +14,14 @@
 
 namespace fxt {
 
+namespace {
+// One radius with a hard cutoff only asks whether anything is hit: Embree's occlusion query.
+RayPacket::Query queryOf(const AoSettings& s) {
+  return s.radii.size() == 1 && s.weighting != AoWeighting::Obscurance ? RayPacket::Query::Occluded
+                                                                       : RayPacket::Query::Distance;
+}
+}  // namespace
+
 HeightFieldAo::HeightFieldAo(const Image& gbuffer, const Scene& scene, AoSettings settings, Method method,
                              double stepsPerPixel)
     : gbuffer_(gbuffer),
@@ -94,7 +102,7 @@ double HeightFieldAo::march(const Ray& r, std::uint64_t& steps) const {
 AoEstimate HeightFieldAo::estimate(int x, int y, std::uint64_t* steps) const {
   AoEstimator estimator(settings_);
   std::optional<RayPacket> packet;
-  if (mesh_) packet.emplace(mesh_->handle(), mesh_->native16(), RayPacket::Query::Distance);
+  if (mesh_) packet.emplace(mesh_->handle(), mesh_->native16(), queryOf(settings_));
   AoEstimate e;
   estimate(estimator, packet ? &*packet : nullptr, x, y, e, steps);
   return e;
@@ -158,7 +166,7 @@ AoResult HeightFieldAo::render() const {
     std::uint64_t steps = 0;
     AoEstimator estimator(settings_);
     std::optional<RayPacket> packet;
-    if (mesh_) packet.emplace(mesh_->handle(), mesh_->native16(), RayPacket::Query::Distance);
+    if (mesh_) packet.emplace(mesh_->handle(), mesh_->native16(), queryOf(settings_));
     AoEstimate e;
     for (int y = rows.begin(); y < rows.end(); ++y) {
       for (int x = 0; x < width_; ++x) {

@@ -50,10 +50,74 @@ HeightFieldMesh::HeightFieldMesh(const Image& gbuffer, const PinholeCamera& came
     return cornerRays[static_cast<std::size_t>(y) * static_cast<std::size_t>(width + 1) + static_cast<std::size_t>(x)];
   };
 
+  // How deep the occluder must reach near each pixel. A ray of length <= reach that gets to
+  // depth D at some point started at depth >= D - reach and stayed that deep along the way
+  // (depth is linear along it), so on screen it moved at most about 2 f reach / (D - reach)
+  // pixels (2: lateral positions up to the edge of the view). Below pixel q, any depth
+  // beyond reach past the deepest pixel within 2 f reach / depth_q + 2 of it is never asked
+  // about: walls to the sky and cut-off planes end there instead of at `far` (a 4 km sliver
+  // costs every ray whose path its box meets).
+  const double focal = camera.focalPixels();
+  std::vector<std::vector<float>> deepestIn{std::vector<float>(depth.size())};
+  std::vector<int> levelWidth{width};
+  for (std::size_t k = 0; k < depth.size(); ++k) deepestIn[0][k] = std::isfinite(depth[k]) ? depth[k] : -kInfinity;
+  for (int w = width, h = height; w > 1 || h > 1;) {
+    const int nw = (w + 1) / 2, nh = (h + 1) / 2;
+    const std::vector<float>& fine = deepestIn.back();
+    std::vector<float> coarse(static_cast<std::size_t>(nw) * static_cast<std::size_t>(nh), -kInfinity);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        float& c = coarse[static_cast<std::size_t>(y / 2) * static_cast<std::size_t>(nw) + static_cast<std::size_t>(x / 2)];
+        c = std::max(c, fine[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)]);
+      }
+    }
+    deepestIn.push_back(std::move(coarse));
+    levelWidth.push_back(nw);
+    w = nw, h = nh;
+  }
+  auto deepestAround = [&](int x, int y, int radius) {
+    const int x0 = std::max(0, x - radius), x1 = std::min(width - 1, x + radius);
+    const int y0 = std::max(0, y - radius), y1 = std::min(height - 1, y + radius);
+    std::size_t k = 0;  // the finest level where the window spans at most two blocks each way
+    while (((x1 >> k) - (x0 >> k)) > 1 || ((y1 >> k) - (y0 >> k)) > 1) ++k;
+    float d = -kInfinity;
+    for (int by = y0 >> k; by <= (y1 >> k); ++by)
+      for (int bx = x0 >> k; bx <= (x1 >> k); ++bx)
+        d = std::max(d, deepestIn[k][static_cast<std::size_t>(by) * static_cast<std::size_t>(levelWidth[k]) + static_cast<std::size_t>(bx)]);
+    return double(d);
+  };
+  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  std::vector<double> reachDepth(pixels, far);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const std::size_t k = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+      if (!std::isfinite(depth[k])) continue;
+      const double pixelsAway = std::min(2.0 * focal * reach / std::max(double(depth[k]), 1e-30) + 2.0, double(width + height));
+      reachDepth[k] = std::min(far, deepestAround(x, y, static_cast<int>(std::ceil(pixelsAway))) + reach);
+    }
+  }
+  // Sky has no occluder; its corners bound the walls of its neighbours, so they go as deep
+  // as the deepest of those needs.
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const std::size_t k = static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+      if (std::isfinite(depth[k])) continue;
+      double d = 0.0;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= width || ny >= height) continue;
+          const std::size_t nk = static_cast<std::size_t>(ny) * static_cast<std::size_t>(width) + static_cast<std::size_t>(nx);
+          if (std::isfinite(depth[nk])) d = std::max(d, reachDepth[nk]);
+        }
+      }
+      reachDepth[k] = d > 0.0 ? d : far;
+    }
+  }
+
   // Each pixel's plane n.(p - q) = -offset on its four corner rays: depth (h - offset) / g,
   // h = n.(q - eye), g = n.w. Where g >= 0 the ray never goes behind the plane; there, and
-  // past `far`, the corner is at `far`. Sky: every corner at `far` (nothing there).
-  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  // past the depth rays reach, the corner is at that depth. Sky: every corner there.
   std::vector<float> cornerDepth(4 * pixels);
   std::vector<float> vertices(4 * pixels * 3);
   std::vector<bool> sky(pixels), clamped(pixels);
@@ -76,10 +140,10 @@ HeightFieldMesh::HeightFieldMesh(const Image& gbuffer, const PinholeCamera& came
       plane[k] = {n, h, offset};
       for (int c = 0; c < 4; ++c) {
         const dvec3& w = cornerRay(x + kCornerX[c], y + kCornerY[c]);
-        double D = far;
+        double D = reachDepth[k];
         if (!sky[k]) {
           const double exact = planeDepth(plane[k], w);
-          D = std::clamp(exact, 1e-9 * far, far);
+          D = std::clamp(exact, 1e-9 * far, reachDepth[k]);
           if (D != exact) clamped[k] = true;
         }
         cornerDepth[4 * k + static_cast<std::size_t>(c)] = static_cast<float>(D);
@@ -93,10 +157,23 @@ HeightFieldMesh::HeightFieldMesh(const Image& gbuffer, const PinholeCamera& came
   triangles.reserve(pixels * 3 * 6);
   auto vertex = [](std::size_t k, int c) { return static_cast<unsigned>(4 * k + static_cast<std::size_t>(c)); };
   auto add = [&](unsigned a, unsigned b, unsigned c) { triangles.insert(triangles.end(), {a, b, c}); };
-  // The wall on a side plane between edge (a1, a2) of one pixel and (b1, b2) of the other,
-  // corners on the same two corner rays: the region between the two lines. Lines that cross
-  // make two triangles meeting at the crossing (a new vertex); lines that coincide (a plane
-  // running on across the edge: only the offsets differ, by far under a micron) make none.
+  auto index = [&](int x, int y) { return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x); };
+  // One plane, as far as the occluder goes: two pixels' boundaries closer than a quarter of
+  // their ray offsets. Pixels on one geometric plane differ by their offsets alone (they grow
+  // with the distance from the origin), micro-steps a ray starting an offset above its own
+  // plane cannot tell from none; a plane shifted by that much is the same occluder.
+  auto tolerance = [&](std::size_t a, std::size_t b) {
+    return 0.25 * std::min(sky[a] ? 0.0 : plane[a].offset, sky[b] ? 0.0 : plane[b].offset);
+  };
+  auto rayOf = [&](unsigned v) -> const dvec3& {
+    const std::size_t k = v / 4;
+    const int c = static_cast<int>(v % 4), x = static_cast<int>(k % static_cast<std::size_t>(width));
+    const int y = static_cast<int>(k / static_cast<std::size_t>(width));
+    return cornerRay(x + kCornerX[c], y + kCornerY[c]);
+  };
+  auto close = [&](unsigned a, unsigned b) {
+    return std::abs(double(cornerDepth[a]) - cornerDepth[b]) * glm::length(rayOf(a)) <= tolerance(a / 4, b / 4);
+  };
   auto wall = [&](unsigned a1, unsigned a2, unsigned b1, unsigned b2) {
     const double d1 = double(cornerDepth[a1]) - cornerDepth[b1], d2 = double(cornerDepth[a2]) - cornerDepth[b2];
     const double scale = 1e-7 * std::max({double(cornerDepth[a1]), double(cornerDepth[a2]), 1e-30});
@@ -115,17 +192,18 @@ HeightFieldMesh::HeightFieldMesh(const Image& gbuffer, const PinholeCamera& came
     add(a1, x, b1);
     add(x, a2, b2);
   };
-  // Patches: pixels on one plane (their corners within 1e-7 of its depths, the tolerance the
-  // walls between them are dropped at) share one quad over the rectangle they fill, found
-  // greedily (a run along the row, then the rows below it while the whole run matches).
-  // Planar scenes need a handful of quads instead of two triangles a pixel.
-  auto index = [&](int x, int y) { return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x); };
+  // Patches: pixels on one plane (their corners within the tolerance above of its boundary,
+  // as the walls between them are dropped) share one quad over the rectangle they fill,
+  // found greedily (a run along the row, then the rows below it while the whole run
+  // matches). Planar scenes need a handful of quads instead of two triangles a pixel.
   auto onPlane = [&](const PlaneOf& p, int x, int y) {
     const std::size_t k = index(x, y);
     if (sky[k] || clamped[k]) return false;
+    const double tol = 0.25 * std::min(p.offset, plane[k].offset);
     for (int c = 0; c < 4; ++c) {
+      const dvec3& w = cornerRay(x + kCornerX[c], y + kCornerY[c]);
       const double D = cornerDepth[4 * k + static_cast<std::size_t>(c)];
-      if (std::abs(planeDepth(p, cornerRay(x + kCornerX[c], y + kCornerY[c])) - D) > 1e-7 * D) return false;
+      if (std::abs(planeDepth(p, w) - D) * glm::length(w) > tol) return false;
     }
     return true;
   };
@@ -180,15 +258,14 @@ HeightFieldMesh::HeightFieldMesh(const Image& gbuffer, const PinholeCamera& came
     const PlaneOf* plane;
   };
   auto sideOf = [&](std::size_t k) { return Side{sky[k], &plane[k]}; };
-  auto sideDepth = [&](const Side& side, const dvec3& w) { return side.sky ? far : planeDepth(*side.plane, w); };
+  // (A sky side of a run: as deep as the deepest of the run's sky pixels needs.)
+  double skyDepth = far;
+  auto sideDepth = [&](const Side& side, const dvec3& w) { return side.sky ? skyDepth : planeDepth(*side.plane, w); };
   auto matches = [&](const Side& side, int x, int y) {
     return side.sky ? bool(sky[index(x, y)]) : onPlane(*side.plane, x, y);
   };
   auto depthGap = [&](unsigned a, unsigned b) { return double(cornerDepth[a]) - cornerDepth[b]; };
-  auto coincide = [&](unsigned a1, unsigned a2, unsigned b1, unsigned b2) {
-    const double scale = 1e-7 * std::max({double(cornerDepth[a1]), double(cornerDepth[a2]), 1e-30});
-    return std::abs(depthGap(a1, b1)) <= scale && std::abs(depthGap(a2, b2)) <= scale;
-  };
+  auto coincide = [&](unsigned a1, unsigned a2, unsigned b1, unsigned b2) { return close(a1, b1) && close(a2, b2); };
   // One side plane's walls: pair i of `count` has edge (a1, a2) on its first pixel and (b1, b2)
   // on its second; first(i), second(i) are the pixels, rayAt(i) the corner ray where pair i
   // starts (pair i ends where pair i + 1 starts).
@@ -219,6 +296,13 @@ HeightFieldMesh::HeightFieldMesh(const Image& gbuffer, const PinholeCamera& came
       if (j == i + 1) {
         wall(a1, a2, b1, b2);
       } else {
+        skyDepth = 0.0;
+        for (int r = i; r < j; ++r) {
+          for (const ivec2 p : {first(r), second(r)}) {
+            const std::size_t pk = index(p.x, p.y);
+            if (sky[pk]) skyDepth = std::max(skyDepth, reachDepth[pk]);
+          }
+        }
         const dvec3 &w1 = rayAt(i), &w2 = rayAt(j);
         const unsigned p1 = newVertex(eye + sideDepth(A, w1) * w1), p2 = newVertex(eye + sideDepth(A, w2) * w2);
         const unsigned q1 = newVertex(eye + sideDepth(B, w1) * w1), q2 = newVertex(eye + sideDepth(B, w2) * w2);

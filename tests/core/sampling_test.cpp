@@ -160,6 +160,34 @@ TEST(SampleLanes, SplitBatchesAreTheLaneBatches) {
   }
 }
 
+TEST(SampleLanes, RoundBatchesAreTheLaneBatches) {
+  // Every batch of rounds of m samples per sequence, for the m the estimators use and odd ones.
+  const std::uint32_t seeds[16] = {3, 1, 4, 1, 5, 9, 2, 6, 5, 3, 5, 8, 9, 7, 9, 3};
+  for (int m : {1, 3, 5, 6, 7, 12, 14, 24}) {
+    for (std::uint32_t done : {0u, 7u, 96u}) {
+      for (int first = 0; first < 16 * m; first += 16) {
+        SampleLanes lanes{};
+        for (int l = 0; l < kSampleLanes && first + l < 16 * m; ++l) {
+          const int p = first + l;
+          lanes.seed[l] = seeds[p / m];
+          lanes.index[l] = done + static_cast<std::uint32_t>(p % m);
+        }
+        SampleBits a, b, c, d;
+        owenSobol2(lanes, a);
+        owenSobol2(seeds, 16, first, m, done, b);
+        random2(lanes, c);
+        random2(seeds, 16, first, m, done, d);
+        for (int l = 0; l < kSampleLanes && first + l < 16 * m; ++l) {
+          for (int dim = 0; dim < 2; ++dim) {
+            ASSERT_EQ(a.u[dim][l], b.u[dim][l]) << m << " " << done << " " << first << " " << l;
+            ASSERT_EQ(c.u[dim][l], d.u[dim][l]);
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST(SampleLanes, RandomBatchIsTheScalarSequenceBitForBit) {
   for (std::uint32_t batch = 0; batch < 2000; ++batch) {
     const SampleLanes lanes = mixedLanes(batch);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs fxtruth's Debian 12 packages (when missing), then configures and builds with Ninja.
 # Used by both README commands; a quick no-op when everything is already there. `--tests` also
-# sets up what only the test suite needs (the Python venv of the FLIP parity test).
+# sets up what only the test suite needs (a browser, a local Slurm, the Python venv of the FLIP
+# parity test).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -25,7 +26,15 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev libtbb-dev libfmt-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-venv python3-pip
+  libjs-vega
 )
+# Only the test suite needs these: a real headless browser for the report test (tests/report/)
+# and a single-node Slurm for the scheduler test (tests/scaleout/).
+TEST_PACKAGES=(
+  chromium chromium-driver python3-selenium
+  slurm-wlm munge
+)
+((with_tests)) && PACKAGES+=("${TEST_PACKAGES[@]}")
 
 missing=()
 for p in "${PACKAGES[@]}"; do

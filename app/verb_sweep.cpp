@@ -4,10 +4,15 @@
 
 #include <algorithm>
 #include <memory>
+#include <numeric>
+#include <optional>
 
 #include "app/resolution_option.h"
 #include "app/verbs.h"
 #include "core/error.h"
+#include "groundtruth/embree_device.h"
+#include "pipeline/cost_model.h"
+#include "pipeline/shard_plan.h"
 #include "pipeline/sweep_runner.h"
 
 namespace fxt::app {
@@ -21,8 +26,69 @@ struct SweepArgs {
   std::vector<int> resolution;
   bool dryRun = false;
   bool noImages = false;
+  std::string shard;  // "I/N"
+  bool assemble = false;
   std::vector<std::string> filter;
 };
+
+// "42 s", "3.5 min", "2.1 h", "4.3 days": estimates read at a glance.
+std::string duration(double seconds) {
+  if (seconds < 90.0) return fmt::format("{:.1f} s", seconds);
+  if (seconds < 5400.0) return fmt::format("{:.1f} min", seconds / 60.0);
+  if (seconds < 172800.0) return fmt::format("{:.1f} h", seconds / 3600.0);
+  return fmt::format("{:.1f} days", seconds / 86400.0);
+}
+
+// The dry-run's cost section: each truth group (a truth and its rows) with its estimate, and
+// with --shard the partition of the whole plan over N.
+double groupSeconds(const TruthGroup& group, const CostRates& rates) {
+  return truthSeconds(group.effect, group.rays, rates) + static_cast<double>(group.rowMicros) * 1e-6;
+}
+
+void printCosts(const SweepPlan& plan, const std::optional<ShardSelection>& shard) {
+  EmbreeDevice embree;
+  const CostRates rates = measureCostRates(plan, embree);
+  const ShardPartition partition = partitionPlan(plan, shard ? shard->count : 1);
+  fmt::print("cost (estimates: truth rays = pixels x (1 + samples per pixel: the bound for the budget and target "
+             "stderr), seconds at {}; rows at the reference: {:.1f} s + {:.0f} us per pixel + tap-pixels (pixels x "
+             "taps x (repeats + 1)) at {:.3g}/s):\n",
+             rates.source, kReferenceRowSeconds, kReferenceMetricSecondsPerPixel * 1e6, kReferenceTapPixelsPerSecond);
+  double totalSeconds = 0.0;
+  std::int64_t totalRays = 0;
+  for (std::size_t g = 0; g < partition.groups.size(); ++g) {
+    const TruthGroup& group = partition.groups[g];
+    const double seconds = groupSeconds(group, rates);
+    totalSeconds += seconds;
+    totalRays += group.rays;
+    fmt::print("  {:<52} {:>4} rows  rays {:<9.3g} tap-pixels {:<9.3g} ~{} (truth {}){}\n", group.label,
+               group.rows.size(), static_cast<double>(group.rays), static_cast<double>(group.tapPixels),
+               duration(seconds), duration(truthSeconds(group.effect, group.rays, rates)),
+               shard ? fmt::format("  shard {}", partition.shardOf[g]) : "");
+  }
+  fmt::print("  total: {} truth groups, {} rows, {:.3g} rays, ~{} in one process on this host\n",
+             partition.groups.size(), plan.rows.size(), static_cast<double>(totalRays), duration(totalSeconds));
+  if (!shard) return;
+  fmt::print("shards ({}: a truth and its rows never split; largest group first to the least-loaded shard, "
+             "by cost at the reference rates):\n",
+             partition.count);
+  for (int i = 0; i < partition.count; ++i) {
+    std::size_t groups = 0, rows = 0;
+    double seconds = 0.0;
+    for (std::size_t g = 0; g < partition.groups.size(); ++g) {
+      if (partition.shardOf[g] != i) continue;
+      const TruthGroup& group = partition.groups[g];
+      ++groups;
+      rows += group.rows.size();
+      seconds += groupSeconds(group, rates);
+    }
+    fmt::print("  shard {}/{}: {} truth groups, {} rows, ~{} here ({} at the reference rates){}\n", i,
+               partition.count, groups, rows, duration(seconds),
+               duration(static_cast<double>(partition.load[static_cast<std::size_t>(i)]) * 1e-6),
+               i == shard->index ? "  <- this shard" : "");
+  }
+  fmt::print("  imbalance {:.2f} (largest shard / mean)\n", partition.imbalance());
+  if (const std::string why = partition.coarseness(); !why.empty()) fmt::print("  too coarse to balance: {}\n", why);
+}
 
 int runSweepVerb(const SweepArgs& a, const GlobalOptions& global) {
   SweepSpec spec = a.spec.empty() ? defaultRunSpec() : loadSweepSpec(a.spec);
@@ -36,16 +102,30 @@ int runSweepVerb(const SweepArgs& a, const GlobalOptions& global) {
   options.commandLine = global.commandLine;
   options.filter = parsePlanFilter(a.filter);
   options.scenes = sceneLoadOptions(global);
+  if (!a.shard.empty()) options.shard = parseShardSelection(a.shard);
+  options.assemble = a.assemble;
+  if (options.shard && options.assemble) {
+    throw makeError("--shard and --assemble: a shard computes its part, --assemble computes nothing; run the "
+                    "shards, then one --assemble");
+  }
   if (a.dryRun) {
-    fmt::print("plan of '{}' (cache {}):\n", spec.name, options.cache.string());
-    const auto steps = planSweep(spec, options);
+    fmt::print("plan of '{}' (cache {}{}):\n", spec.name, options.cache.string(),
+               options.shard ? fmt::format(", shard {}/{}", options.shard->index, options.shard->count) : "");
+    SweepPlan whole;
+    const auto steps = planSweep(spec, options, &whole);
     for (const auto& step : steps) fmt::print("  {:<14} {:<44} {}\n", step.scene, step.job, step.status);
-    const auto rows = std::count_if(steps.begin(), steps.end(),
-                                    [](const PlanStep& s) { return s.job.rfind("shade+compare", 0) == 0; });
-    if (rows == 0) throw makeError("sweep '{}': the plan has no rows", spec.name);
+    if (whole.rows.empty()) throw makeError("sweep '{}': the plan has no rows", spec.name);
+    printCosts(whole, options.shard);
     return 0;
   }
   const SweepOutcome outcome = runSweep(spec, options);
+  if (options.shard && outcome.rows.rows().empty()) {
+    if (!global.quiet) {
+      fmt::print("shard {}/{} of '{}': no rows (the plan has fewer truth groups than shards)\n",
+                 options.shard->index, options.shard->count, spec.name);
+    }
+    return 0;
+  }
   if (global.quiet) return 0;
   fmt::print("{}", formatSummaryTable(outcome.rows));
   fmt::print("\n{} rows ({} computed, {} reused); ground truth {} computed, {} from the cache; "
@@ -65,6 +145,12 @@ void addOptions(CLI::App* cmd, SweepArgs& a) {
   cmd->add_option("--resolution", a.resolution, "Override every scene's WIDTH HEIGHT")->expected(2);
   cmd->add_flag("--dry-run", a.dryRun, "Print the plan and what the cache holds; run nothing");
   cmd->add_flag("--no-images", a.noImages, "Skip the shader-output and error-map EXRs");
+  cmd->add_option("--shard", a.shard,
+                  "Run only part I of N of the rows (I from 0), balanced by estimated cost; every shard on "
+                  "one --cache, then one --assemble (docs/scale-out.md)");
+  cmd->add_flag("--assemble", a.assemble,
+                "Write the tables from the rows in the store, computing nothing; fails (exit 2) naming "
+                "what is missing");
   cmd->add_option("--filter", a.filter,
                   "Only rows matching KEY=GLOB (KEY: scene, effect, setting; repeatable: one key's "
                   "globs OR, different keys AND)");

@@ -4,7 +4,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <cstdint>
 #include <random>
@@ -28,6 +30,21 @@ std::uint32_t processTag() {
   static const std::uint32_t tag = [] {
     std::random_device device;
     return static_cast<std::uint32_t>(device());
+  }();
+  return tag;
+}
+
+// The host's name (file-safe, at most 32 characters): two hosts writing one network folder
+// never share a temporary's name, whatever their pids and random tags.
+const std::string& hostTag() {
+  static const std::string tag = [] {
+    std::array<char, 256> name{};
+    if (::gethostname(name.data(), name.size() - 1) != 0) return std::string("host");
+    std::string safe;
+    for (const char* c = name.data(); *c && safe.size() < 32; ++c) {
+      safe += std::isalnum(static_cast<unsigned char>(*c)) || *c == '-' ? *c : '_';
+    }
+    return safe.empty() ? std::string("host") : safe;
   }();
   return tag;
 }
@@ -77,7 +94,7 @@ fs::path uniqueTempPath(const fs::path& target) {
   // Keeps the temporary's name within NAME_MAX (255) for any target name that fits.
   std::string stem = target.filename().string();
   if (stem.size() > 200) stem.resize(200);
-  const std::string leaf = fmt::format("{}.{}-{}-{}-{:08x}.tmp", stem, ::getpid(), ::gettid(),
+  const std::string leaf = fmt::format("{}.{}-{}-{}-{}-{:08x}.tmp", stem, hostTag(), ::getpid(), ::gettid(),
                                        counter.fetch_add(1, std::memory_order_relaxed), processTag());
   return target.parent_path() / leaf;
 }

@@ -14,7 +14,7 @@ namespace fxt {
 // an existing `path` keeps its old content.
 void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 
-// A fresh temporary name in `target`'s folder: "<name>.<pid>-<thread>-<counter>-<random>.tmp".
+// A fresh temporary name in `target`'s folder: "<name>.<host>-<pid>-<thread>-<counter>-<random>.tmp".
 // Unique per process, thread and call, so concurrent writers of one target never share one.
 [[nodiscard]] std::filesystem::path uniqueTempPath(const std::filesystem::path& target);
 

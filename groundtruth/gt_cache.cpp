@@ -89,6 +89,9 @@ bool GroundTruthCache::contains(const std::string& key) const {
 
 std::optional<Image> GroundTruthCache::load(const std::string& key) const {
   Checked entry = check(key);
+  // On a shared store another host may have renamed a good entry over the one just read (NFS
+  // then fails the read with ESTALE): read once more before calling it damaged and removing it.
+  if (!entry.problem.empty()) entry = check(key);
   if (!entry.problem.empty()) {
     spdlog::warn("cache entry {} is damaged ({}): recomputing", pathFor(key).string(), entry.problem);
     std::error_code ec;

@@ -15,6 +15,8 @@ add_library(fxtruth_pipeline
   row_columns.cpp
   sweep_session.cpp
   sweep_plan.cpp
+  cost_model.cpp
+  shard_plan.cpp
   effect_rows.cpp
   sweep_outputs.cpp
   sweep_runner.cpp

@@ -192,21 +192,83 @@ class PlanRunner {
   Progress progress_;
 };
 
-}  // namespace
+// The rows in the order a run adds them: per scene, the AO truths' rows, then motion blur's.
+std::vector<const RowJob*> rowsInRunOrder(const SweepPlan& plan) {
+  std::vector<const RowJob*> order;
+  for (std::size_t i = 0; i < plan.scenes.size(); ++i) {
+    if (!plan.scenes[i].skipped.empty()) continue;
+    for (const EffectKind effect : {EffectKind::Ao, EffectKind::MotionBlur}) {
+      const std::size_t truths = effect == EffectKind::Ao ? plan.aoTruths.size() : plan.mbTruths.size();
+      for (std::size_t t = 0; t < truths; ++t) {
+        const std::size_t scene = effect == EffectKind::Ao ? plan.aoTruths[t].scene : plan.mbTruths[t].scene;
+        if (scene != i) continue;
+        for (const RowJob& row : plan.rows) {
+          if (row.effect == effect && row.truth == t) order.push_back(&row);
+        }
+      }
+    }
+  }
+  return order;
+}
 
-std::vector<PlanStep> planSweep(const SweepSpec& spec, const RunOptions& options) {
-  SweepSession session(options);  // the row keys name the device and the shaders' hash
+// --assemble: the tables of a plan whose rows other processes (shards) put in the store.
+void assembleFromStore(const SweepSession& session, const SweepSpec& spec, const SweepPlan& plan, SweepOutcome& outcome) {
+  std::size_t missing = 0;
+  std::string first;
+  const std::vector<const RowJob*> order = rowsInRunOrder(plan);
+  for (const RowJob* job : order) {
+    std::optional<ResultRow> row = session.rows.load(job->key);
+    if (!row) {
+      if (missing++ == 0) {
+        first = fmt::format("{} {} '{}'", plan.scenes[job->scene].id, effectKindName(job->effect), job->setting);
+      }
+      continue;
+    }
+    outcome.rows.add(withIdentity(*row, plan, *job));
+    ++outcome.rowsReused;
+  }
+  if (missing > 0) {
+    throw makeError("sweep '{}' --assemble: {} of {} rows are not in the store {} (the first: {}): run the "
+                    "shards that make them (fxtruth sweep SPEC --shard I/N --cache {}), or drop --assemble to "
+                    "compute them here",
+                    spec.name, missing, order.size(), (session.options.cache / "rows").string(), first,
+                    session.options.cache.string());
+  }
+}
+
+SweepPlan planOf(const SweepSpec& spec, const RunOptions& options, const SweepSession& session,
+                 SweepPlan* unsharded = nullptr) {
   SweepPlan plan = buildPlan(spec, session.versions, options.scenes);
   applyFilter(plan, options.filter);
+  if (unsharded) *unsharded = plan;
+  if (options.shard) {
+    const ShardPartition partition = partitionPlan(plan, options.shard->count);
+    keepShard(plan, partition, options.shard->index);
+  }
+  return plan;
+}
+
+}  // namespace
+
+std::vector<PlanStep> planSweep(const SweepSpec& spec, const RunOptions& options, SweepPlan* planOut) {
+  SweepSession session(options);  // the row keys name the device and the shaders' hash
+  const SweepPlan plan = planOf(spec, options, session, planOut);
   return describePlan(plan, session.cache, session.rows);
 }
 
 SweepOutcome runSweep(const SweepSpec& spec, const RunOptions& options, const RowObserver& observer) {
   const auto started = std::chrono::system_clock::now();
   Stopwatch total;
+  FXT_CHECK_MSG(!(options.assemble && observer), "an observer needs the rows' images: it cannot assemble");
   SweepSession session(options);
-  SweepPlan plan = buildPlan(spec, session.versions, options.scenes);
-  applyFilter(plan, options.filter);
+  SweepPlan plan = planOf(spec, options, session);
+  if (plan.rows.empty() && options.shard) {
+    spdlog::info("sweep '{}': shard {}/{} has no rows (fewer truth groups than shards)", spec.name,
+                 options.shard->index, options.shard->count);
+    SweepOutcome none;
+    none.versions = session.versions;
+    return none;
+  }
   if (plan.rows.empty()) {
     throw makeError("sweep '{}': the plan has no rows: no scene asks for an effect the spec has "
                     "settings for{} (fxtruth scenes lists what each scene asks for)",
@@ -220,7 +282,9 @@ SweepOutcome runSweep(const SweepSpec& spec, const RunOptions& options, const Ro
   }
   SweepOutcome outcome;
   outcome.versions = session.versions;
-  {
+  if (options.assemble) {
+    assembleFromStore(session, spec, plan, outcome);
+  } else {
     PlanRunner runner(session, plan, outcome, observer);
     for (std::size_t i = 0; i < plan.scenes.size(); ++i) runner.runScene(i);
     runner.finish();

@@ -19,7 +19,9 @@
 namespace fxt {
 
 // What a run would do, with what the store already holds. Loads scenes; traces nothing.
-std::vector<PlanStep> planSweep(const SweepSpec& spec, const RunOptions& options);
+// `plan` (may be null) receives the whole plan after --filter, before --shard: what a
+// partition is made of (the steps are the shard's).
+std::vector<PlanStep> planSweep(const SweepSpec& spec, const RunOptions& options, SweepPlan* plan = nullptr);
 
 struct SweepOutcome {
   ResultTable rows;
@@ -49,7 +51,9 @@ struct RowContext {
 using RowObserver = std::function<void(const RowContext&)>;
 
 // Throws fxt::Error when the plan has no rows (a spec that runs nothing is a mistake, not a
-// pass). `observer` (may be empty) sees every row, computed or from the store; a stored row
+// pass); a shard (options.shard) with no rows returns no rows and writes nothing. With
+// options.assemble every row comes from the store and nothing is traced; a row missing there
+// throws fxt::Error naming how many and the first. `observer` (may be empty) sees every row, computed or from the store; a stored row
 // whose output image is missing from the store is computed again.
 SweepOutcome runSweep(const SweepSpec& spec, const RunOptions& options, const RowObserver& observer = {});
 

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "groundtruth/gt_cache.h"
 #include "pipeline/plan_filter.h"
 #include "pipeline/row_store.h"
+#include "pipeline/shard_plan.h"
 #include "pipeline/versions.h"
 #include "scenes/asset_path.h"
 
@@ -27,6 +29,8 @@ struct RunOptions {
   std::vector<std::string> commandLine;       // recorded in run.json
   PlanFilter filter;                          // which rows of the plan run
   SceneLoadOptions scenes;                    // --allow-outside-assets
+  std::optional<ShardSelection> shard;        // --shard I/N: only that part of the rows (shard_plan.h)
+  bool assemble = false;                      // --assemble: every row from the store, none computed
 };
 
 struct SweepSession {

@@ -80,3 +80,16 @@ fxtruth_test(hardening_tests
   LIBS fxtruth::groundtruth fxtruth::scenes nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(hardening_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
 add_dependencies(hardening_tests fxtruth)
+
+# scaleout: sweeps as shards on one store (docs/scale-out.md): the partition and cost model, N
+# shard processes then --assemble against one process, and a real one-node Slurm running a
+# 4-task job array (needs root, slurm-wlm and munge; missing is a failure, not a skip).
+fxtruth_test(scaleout_tests
+  SOURCES scaleout/shard_plan_test.cpp scaleout/shard_cli_test.cpp
+  LIBS fxtruth::pipeline GTest::gmock)
+target_compile_definitions(scaleout_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>"
+  FXTRUTH_COMPARE_TABLES="${CMAKE_CURRENT_SOURCE_DIR}/scaleout/compare_tables.py")
+add_dependencies(scaleout_tests fxtruth)
+add_test(NAME ScaleOut.SlurmJobArrayEqualsALocalRun
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scaleout/slurm_array_test.sh $<TARGET_FILE:fxtruth> ${PROJECT_SOURCE_DIR})
+set_tests_properties(ScaleOut.SlurmJobArrayEqualsALocalRun PROPERTIES TIMEOUT 300)

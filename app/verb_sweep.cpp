@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <memory>
-#include <numeric>
 #include <optional>
 
 #include "app/resolution_option.h"
@@ -39,12 +38,13 @@ std::string duration(double seconds) {
   return fmt::format("{:.1f} days", seconds / 86400.0);
 }
 
-// The dry-run's cost section: each truth group (a truth and its rows) with its estimate, and
-// with --shard the partition of the whole plan over N.
+// A truth group's estimate on this host: its truth at the measured rates, its rows at the reference.
 double groupSeconds(const TruthGroup& group, const CostRates& rates) {
   return truthSeconds(group.effect, group.rays, rates) + static_cast<double>(group.rowMicros) * 1e-6;
 }
 
+// The dry-run's cost section: each truth group (a truth and its rows) with its estimate, and
+// with --shard the partition of the whole plan over N.
 void printCosts(const SweepPlan& plan, const std::optional<ShardSelection>& shard) {
   EmbreeDevice embree;
   const CostRates rates = measureCostRates(plan, embree);

@@ -131,7 +131,7 @@ CostRates measureCostRates(const SweepPlan& plan, EmbreeDevice& embree) {
     break;
   }
   rates.source = parts.empty() ? "the reference rates (nothing to calibrate)"
-                               : fmt::format("measured now on this host: {}; rows at the reference rates",
+                               : fmt::format("rates measured now on this host: {}",
                                              fmt::join(parts, "; "));
   return rates;
 }

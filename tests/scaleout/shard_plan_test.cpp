@@ -6,12 +6,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <map>
 #include <numeric>
 #include <set>
 
 #include "core/error.h"
 #include "pipeline/cost_model.h"
+#include "support/temp_dir.h"
 
 namespace fxt {
 namespace {
@@ -149,6 +151,25 @@ TEST(ShardPlan, SaysWhenGroupsAreTooCoarse) {
   EXPECT_THAT(q.coarseness(), HasSubstr("the largest truth group (floor-wall truth ao r=0.5 (max 8192, stderr 0)) is 9"));
   EXPECT_GT(q.imbalance(), 1.8);
   EXPECT_EQ(partitionPlan(plan, 2).coarseness(), "");
+}
+
+TEST(ShardPlan, IdenticalTruthsOfTwoScenesAreOneGroup) {
+  // The library's floor-wall and a copy of its manifest elsewhere: two scene ids, one content,
+  // one truth key: one group, so the truth is computed once, in one shard.
+  testing::TempDir dir;
+  const std::filesystem::path copy = dir / "fw.scene.json";
+  std::filesystem::copy_file(std::filesystem::path(FXTRUTH_SOURCE_DIR) / "scenes/library/floor-wall.scene.json", copy);
+  const SweepPlan plan = buildPlan(parseSweepSpec(R"({
+    "scenes": ["floor-wall", ")" + copy.string() + R"("], "resolution": [32, 18],
+    "truth": {"ao": {"max_samples": 64, "target_stderr": 0.05, "heightfield": false}},
+    "ao": [{"tier": "dx11", "radius": 0.5}]})", "t.sweep.json"), someVersions());
+  ASSERT_EQ(plan.aoTruths.size(), 2u);
+  ASSERT_EQ(plan.aoTruths[0].keys, plan.aoTruths[1].keys);
+  const std::vector<TruthGroup> groups = truthGroups(plan);
+  ASSERT_EQ(groups.size(), 1u);
+  EXPECT_EQ(groups[0].truths.size(), 2u);
+  EXPECT_EQ(groups[0].rows.size(), 2u);
+  EXPECT_EQ(groups[0].rays, 32 * 18 * 65);  // counted once: 64 samples (the cap) + the primary ray
 }
 
 }  // namespace

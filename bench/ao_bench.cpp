@@ -176,8 +176,9 @@ void HeightFieldVsTruth(benchmark::State& state) {
   AoSettings s;
   s.radii = scene.effects.aoRadii;
   s.targetStderr = 0.01;
-  double truth = 0, mesh = 0, marched = 0;
+  double truth = 0, mesh = 0, marched = 0, build = 0;
   std::uint64_t truthRays = 0, meshRays = 0;
+  std::size_t quads = 0;
   for (auto _ : state) {
     Stopwatch w;
     truthRays = AmbientOcclusionIntegrator(rays, s).render(gbuffer).stats.rays;
@@ -185,6 +186,11 @@ void HeightFieldVsTruth(benchmark::State& state) {
     w.restart();
     meshRays = HeightFieldAo(gbuffer, scene, s).render().stats.rays;  // the mesh build included
     mesh += w.seconds();
+    w.restart();  // the build alone, for its share
+    quads = HeightFieldMesh(gbuffer, PinholeCamera(scene, scene.shutter.center),
+                                *std::max_element(s.radii.begin(), s.radii.end()))
+                    .quads();
+    build += w.seconds();
     if (march) {
       w.restart();
       (void)HeightFieldAo(gbuffer, scene, s, HeightFieldAo::Method::March).render();
@@ -195,6 +201,8 @@ void HeightFieldVsTruth(benchmark::State& state) {
   state.counters["truth_s"] = truth / it;
   state.counters["heightfield_s"] = mesh / it;
   state.counters["heightfield/truth"] = mesh / truth;
+  state.counters["mesh_build_s"] = build / it;
+  state.counters["mesh_quads"] = static_cast<double>(quads);
   state.counters["truth_rays"] = static_cast<double>(truthRays);
   state.counters["heightfield_rays"] = static_cast<double>(meshRays);
   if (march) {

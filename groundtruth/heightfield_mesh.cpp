@@ -153,10 +153,14 @@ HeightFieldMesh::HeightFieldMesh(const Image& gbuffer, const PinholeCamera& came
     }
   }
 
-  std::vector<unsigned> triangles;
-  triangles.reserve(pixels * 3 * 6);
+  // Embree quads (a triangle: its last vertex twice). Every quad here is planar (a patch on its
+  // pixels' plane, a wall on a side plane through the eye), so the diagonal Embree splits it
+  // on does not matter; one quad is one primitive where two triangles were two.
+  std::vector<unsigned> quads;
+  quads.reserve(pixels * 4 * 3);
   auto vertex = [](std::size_t k, int c) { return static_cast<unsigned>(4 * k + static_cast<std::size_t>(c)); };
-  auto add = [&](unsigned a, unsigned b, unsigned c) { triangles.insert(triangles.end(), {a, b, c}); };
+  auto quad = [&](unsigned a, unsigned b, unsigned c, unsigned d) { quads.insert(quads.end(), {a, b, c, d}); };
+  auto triangle = [&](unsigned a, unsigned b, unsigned c) { quad(a, b, c, c); };
   auto index = [&](int x, int y) { return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x); };
   // One plane, as far as the occluder goes: two pixels' boundaries closer than a quarter of
   // their ray offsets. Pixels on one geometric plane differ by their offsets alone (they grow
@@ -179,8 +183,7 @@ HeightFieldMesh::HeightFieldMesh(const Image& gbuffer, const PinholeCamera& came
     const double scale = 1e-7 * std::max({double(cornerDepth[a1]), double(cornerDepth[a2]), 1e-30});
     if (std::abs(d1) <= scale && std::abs(d2) <= scale) return;
     if (d1 * d2 >= 0.0) {
-      add(a1, a2, b2);
-      add(a1, b2, b1);
+      quad(a1, a2, b2, b1);
       return;
     }
     const double t = d1 / (d1 - d2);
@@ -189,8 +192,8 @@ HeightFieldMesh::HeightFieldMesh(const Image& gbuffer, const PinholeCamera& came
       vertices.push_back(static_cast<float>((1.0 - t) * vertices[a1 * 3 + static_cast<unsigned>(i)] +
                                             t * vertices[a2 * 3 + static_cast<unsigned>(i)]));
     }
-    add(a1, x, b1);
-    add(x, a2, b2);
+    triangle(a1, x, b1);
+    triangle(x, a2, b2);
   };
   // Patches: pixels on one plane (their corners within the tolerance above of its boundary,
   // as the walls between them are dropped) share one quad over the rectangle they fill,
@@ -219,8 +222,7 @@ HeightFieldMesh::HeightFieldMesh(const Image& gbuffer, const PinholeCamera& came
       const std::size_t k = index(x, y);
       if (sky[k] || covered[k]) continue;
       if (clamped[k]) {
-        add(vertex(k, 0), vertex(k, 1), vertex(k, 2));
-        add(vertex(k, 0), vertex(k, 2), vertex(k, 3));
+        quad(vertex(k, 0), vertex(k, 1), vertex(k, 2), vertex(k, 3));
         covered[k] = true;
         continue;
       }
@@ -236,8 +238,7 @@ HeightFieldMesh::HeightFieldMesh(const Image& gbuffer, const PinholeCamera& came
       for (int j = y; j < y1; ++j)
         for (int i = x; i < x1; ++i) covered[index(i, j)] = true;
       if (x1 == x + 1 && y1 == y + 1) {
-        add(vertex(k, 0), vertex(k, 1), vertex(k, 2));
-        add(vertex(k, 0), vertex(k, 2), vertex(k, 3));
+        quad(vertex(k, 0), vertex(k, 1), vertex(k, 2), vertex(k, 3));
         continue;
       }
       unsigned corner[4];
@@ -245,8 +246,7 @@ HeightFieldMesh::HeightFieldMesh(const Image& gbuffer, const PinholeCamera& came
         const dvec3& w = cornerRay(kCornerX[c] ? x1 : x, kCornerY[c] ? y1 : y);
         corner[c] = newVertex(eye + planeDepth(p, w) * w);
       }
-      add(corner[0], corner[1], corner[2]);
-      add(corner[0], corner[2], corner[3]);
+      quad(corner[0], corner[1], corner[2], corner[3]);
     }
   }
   // Walls, merged the same way: along one side plane (between two columns, or two rows) a
@@ -306,8 +306,7 @@ HeightFieldMesh::HeightFieldMesh(const Image& gbuffer, const PinholeCamera& came
         const dvec3 &w1 = rayAt(i), &w2 = rayAt(j);
         const unsigned p1 = newVertex(eye + sideDepth(A, w1) * w1), p2 = newVertex(eye + sideDepth(A, w2) * w2);
         const unsigned q1 = newVertex(eye + sideDepth(B, w1) * w1), q2 = newVertex(eye + sideDepth(B, w2) * w2);
-        add(p1, p2, q2);
-        add(p1, q2, q1);
+        quad(p1, p2, q2, q1);
       }
       i = j;
     }
@@ -332,21 +331,21 @@ HeightFieldMesh::HeightFieldMesh(const Image& gbuffer, const PinholeCamera& came
         [&](int x) { return ivec2(x, y); }, [&](int x) { return ivec2(x, y + 1); },
         [&](int x) -> const dvec3& { return cornerRay(x, y + 1); });
   }
-  triangles_ = triangles.size() / 3;
+  quads_ = quads.size() / 4;
 
   scene_ = rtcNewScene(device_.handle());
-  // Robust: patches and walls share their edges' vertices exactly, so no ray slips between.
-  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+  // Not RTC_SCENE_FLAG_ROBUST: its conservative traversal cost 1.3x the time per ray here,
+  // and on these planar quads with shared vertices it changed no pixel (bench/README.md).
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
-  RTCGeometry geom = rtcNewGeometry(device_.handle(), RTC_GEOMETRY_TYPE_TRIANGLE);
+  RTCGeometry geom = rtcNewGeometry(device_.handle(), RTC_GEOMETRY_TYPE_QUAD);
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                          3 * sizeof(float), vertices.size() / 3));
-  auto* i = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                            3 * sizeof(unsigned), triangles_));
+  auto* i = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4,
+                                                            4 * sizeof(unsigned), quads_));
   device_.check("allocating the height-field mesh");
   FXT_CHECK(v != nullptr && i != nullptr);
   std::copy(vertices.begin(), vertices.end(), v);
-  std::copy(triangles.begin(), triangles.end(), i);
+  std::copy(quads.begin(), quads.end(), i);
   rtcCommitGeometry(geom);
   rtcAttachGeometry(scene_, geom);
   rtcReleaseGeometry(geom);

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <ctime>
 
 #include "core/error.h"
 #include "core/timer.h"
@@ -176,16 +177,23 @@ void HeightFieldVsTruth(benchmark::State& state) {
   AoSettings s;
   s.radii = scene.effects.aoRadii;
   s.targetStderr = 0.01;
-  double truth = 0, mesh = 0, marched = 0, build = 0;
+  // Wall time, and the process's CPU time (both threads): on a machine shared with other work
+  // the wall time moves with the other work's load; the CPU time each part takes far less.
+  double truth = 0, mesh = 0, marched = 0, build = 0, truthCpu = 0, meshCpu = 0;
+  auto cpu = [] { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; };
   std::uint64_t truthRays = 0, meshRays = 0;
   std::size_t quads = 0;
   for (auto _ : state) {
     Stopwatch w;
+    double c = cpu();
     truthRays = AmbientOcclusionIntegrator(rays, s).render(gbuffer).stats.rays;
     truth += w.seconds();
+    truthCpu += cpu() - c;
     w.restart();
+    c = cpu();
     meshRays = HeightFieldAo(gbuffer, scene, s).render().stats.rays;  // the mesh build included
     mesh += w.seconds();
+    meshCpu += cpu() - c;
     w.restart();  // the build alone, for its share
     quads = HeightFieldMesh(gbuffer, PinholeCamera(scene, scene.shutter.center),
                                 *std::max_element(s.radii.begin(), s.radii.end()))
@@ -201,6 +209,7 @@ void HeightFieldVsTruth(benchmark::State& state) {
   state.counters["truth_s"] = truth / it;
   state.counters["heightfield_s"] = mesh / it;
   state.counters["heightfield/truth"] = mesh / truth;
+  state.counters["heightfield/truth_cpu"] = meshCpu / truthCpu;
   state.counters["mesh_build_s"] = build / it;
   state.counters["mesh_quads"] = static_cast<double>(quads);
   state.counters["truth_rays"] = static_cast<double>(truthRays);

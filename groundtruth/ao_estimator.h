@@ -50,6 +50,8 @@ class AoEstimator {
   [[nodiscard]] float maxDistance() const { return rmax_; }
   // Whether only "hit within the radius or not" matters: one radius, hard cutoff.
   [[nodiscard]] bool occlusionOnly() const { return hardOneRadius_; }
+  // The last estimate's stopping state (which rounds its halves were read at, their errors).
+  [[nodiscard]] const CrossFitStopping& stopping() const { return stopping_; }
 
   // `hitDistances(directions, count, distances)` fills distances[0, count) with the first hit
   // along each unit direction of lanes [0, count), or +inf if none is within maxDistance()

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <map>
+#include <random>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -99,6 +101,73 @@ int scaled(int points) {
   return scale ? points * std::max(1, std::atoi(scale)) : points;
 }
 
+// ---- the rule's own tails ------------------------------------------------------------------
+
+// What the cross-fitted rule does to error / stderr where nothing is discrete: K replicate
+// means exactly normal, their variance falling by 2^-decay a doubling (nested: each round's
+// mean is the next one's plus independent noise), each point's scale such that its halves
+// would meet the target at a round uniform in [0, 5], no floor. Selection still works on the
+// halves' spreads: halves read at the round where both stopped have spreads selected small
+// there, halves read apart large ones; each half's mean is exactly t at its reading, but the
+// mixture is heavier-tailed than one t. This is the tail the tests compare against besides t15.
+struct NullTails {
+  double p4 = 0.0, p6 = 0.0, apart = 0.0, rms = 0.0;  // rates per point; rms z
+};
+NullTails crossFitNull(int points, double decay, int replicates) {
+  std::mt19937_64 rng(0x5eed0fu);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> uniform;
+  const double target = 1.0, beta = std::pow(2.0, -decay);
+  CrossFitStopping rule(replicates, 1, target);
+  std::vector<double> sums(static_cast<std::size_t>(replicates)), y(sums.size());
+  const std::vector<double> range(2, 0.0);  // no resolution floor
+  NullTails t;
+  double sumZ2 = 0.0;
+  for (int p = 0; p < points; ++p) {
+    // A half's stderr is sd / sqrt(K/2); it meets sqrt(2) target at round `meets`.
+    const double meets = 5.0 * uniform(rng);
+    double var = 2.0 * target * target * (replicates / 2) * std::pow(2.0, decay * meets);
+    for (double& v : y) v = std::sqrt(var) * normal(rng);
+    rule.start();
+    for (int r = 0;; ++r) {
+      if (r > 0) {
+        var *= beta;
+        for (double& v : y) v = beta * v + std::sqrt(var * (1.0 - beta)) * normal(rng);
+      }
+      const double m = std::ldexp(1.0, r);
+      for (std::size_t k = 0; k < y.size(); ++k) sums[k] = m * y[k];
+      if (rule.round(static_cast<int>(m), sums, range, r == 24)) break;
+    }
+    const double z = rule.value(0) / rule.stderr(0);
+    sumZ2 += z * z;
+    t.p4 += std::abs(z) > 4.0;
+    t.p6 += std::abs(z) > 6.0;
+    t.apart += rule.readRound(0) != rule.readRound(1);
+  }
+  t.p4 /= points, t.p6 /= points, t.apart /= points, t.rms = std::sqrt(sumZ2 / points);
+  return t;
+}
+
+// The null the Judge compares with: variance falling as n^-1.5 (Owen-scrambled Sobol on an
+// indicator with an edge), 400k points (fixed seed: the same prediction every run).
+const NullTails& ruleNull() {
+  static const NullTails null = crossFitNull(400000, 1.5, 16);
+  return null;
+}
+
+TEST(AoStatistics, CrossFitRuleTailsUnderAGaussianNull) {
+  // With no discreteness at all the rule's error / stderr is near t15 in the body and
+  // heavier in the far tail (the selection of the halves' spreads, see crossFitNull):
+  // the measured counts of the closed forms are held to this, not only to t15.
+  const NullTails& t = ruleNull();
+  std::cout << "[ measured ] Gaussian null: halves read apart " << t.apart << ", rms z " << t.rms << ", |z| > 4 "
+            << t.p4 << " (t15 " << studentTail(4.0, 15) << "), |z| > 6 " << t.p6 << " (t15 " << studentTail(6.0, 15)
+            << ")\n";
+  EXPECT_NEAR(t.rms, 1.0, 0.1) << "the error bar is right in the body";
+  EXPECT_LT(t.p4, 2.0 * studentTail(4.0, 15));
+  EXPECT_LT(t.p6, 5.0 * studentTail(6.0, 15));
+}
+
 // ---- the judgement --------------------------------------------------------------------------
 
 // Errors binned by the distance to the occluder (a = d / r), and the z tails over occluded points.
@@ -109,7 +178,9 @@ class Judge {
     for (int i = 0; i + 1 < 12; ++i) bins_.push_back({edges[i], edges[i + 1]});
   }
 
-  void add(double a, double estimate, double truth, double stderr) {
+  // `dof`: the degrees of freedom of this point's error / stderr (0: K - 1); `apart`: its
+  // halves were read at different rounds.
+  void add(double a, double estimate, double truth, double stderr, double dof = 0.0, bool apart = false) {
     if (truth == 1.0) {
       ++open_;
       openWrong_ += estimate != 1.0;
@@ -119,6 +190,21 @@ class Judge {
     ++occluded_;
     z4_ += std::abs(z) > 4.0;
     z6_ += std::abs(z) > 6.0;
+    if (dof > 0.0) {
+      // The tails Student's t at the point's own degrees of freedom predicts (tabulated in
+      // steps of 0.25: the tail integral is slow).
+      const int slot = static_cast<int>(std::lround(dof * 4.0));
+      auto it = tails_.find(slot);
+      if (it == tails_.end()) it = tails_.emplace(slot, std::pair{studentTail(4.0, slot / 4.0), studentTail(6.0, slot / 4.0)}).first;
+      ownP4_ += it->second.first;
+      ownP6_ += it->second.second;
+      Group& g = apart ? apart_ : together_;
+      ++g.n;
+      g.z4 += std::abs(z) > 4.0;
+      g.z6 += std::abs(z) > 6.0;
+      g.p4 += it->second.first;
+      g.p6 += it->second.second;
+    }
     for (Bin& b : bins_) {
       if (a >= b.lo && a < b.hi) ++b.n, b.sum += error, b.sum2 += error * error;
     }
@@ -165,6 +251,23 @@ class Judge {
     // Few |z| > 6 are expected (1 or 2): within 2x of that, allowing for the count's own
     // Poisson noise (the 0.999 quantile at twice the prediction). Before the fix: 37 for 2.
     EXPECT_LE(z6_, poissonQuantile999(2.0 * p6));
+    // Against what the rule itself does to normal replicates (crossFitNull): the same tails
+    // within 2x, at 6 sigma up to the Poisson noise of the count. An unseen-event tail, or
+    // any other failure of the error bar beyond the rule's own selection, shows here.
+    const NullTails& null = ruleNull();
+    const double n4 = occluded_ * null.p4, n6 = occluded_ * null.p6;
+    std::cout << "[ measured ]   the rule's Gaussian null predicts |z| > 4: " << n4 << ", |z| > 6: " << n6 << "\n";
+    EXPECT_LE(z4_, 2.0 * n4);
+    EXPECT_GE(z4_, 0.5 * n4);
+    EXPECT_LE(z6_, poissonQuantile999(2.0 * n6));
+    if (together_.n + apart_.n > 0) {
+      for (const auto& [what, g] : {std::pair{"halves read together", &together_}, {"halves read apart", &apart_}}) {
+        std::cout << "[ measured ]   " << what << ": " << g->n << " points, |z| > 4: " << g->z4 << " (own dof predict "
+                  << g->p4 << ", t" << dof_ << " " << g->n * studentTail(4.0, dof_) << "), |z| > 6: " << g->z6 << " ("
+                  << g->p6 << ", " << g->n * studentTail(6.0, dof_) << ")\n";
+      }
+      std::cout << "[ measured ]   own dof predict |z| > 4: " << ownP4_ << ", |z| > 6: " << ownP6_ << "\n";
+    }
   }
 
  private:
@@ -177,7 +280,26 @@ class Judge {
   int dof_;
   std::vector<Bin> bins_;
   int occluded_ = 0, open_ = 0, openWrong_ = 0, z4_ = 0, z6_ = 0;
+  struct Group {
+    int n = 0, z4 = 0, z6 = 0;
+    double p4 = 0.0, p6 = 0.0;
+  };
+  Group together_, apart_;
+  double ownP4_ = 0.0, ownP6_ = 0.0;
+  std::map<int, std::pair<double, double>> tails_;
 };
+
+// The degrees of freedom of a cross-fitted estimate (Welch-Satterthwaite): two halves of
+// K/2 replicates, each t with K/2 - 1, combined as sqrt(a^2 + b^2) / 2. Equal variances
+// (halves read at one round) give 2 (K/2 - 1); halves read at different rounds have
+// different variances, and the larger dominates: fewer, down to K/2 - 1.
+double crossFitDof(const CrossFitStopping& stopping, int replicates) {
+  const double nu = replicates / 2 - 1;
+  if (stopping.readRound(0) == stopping.readRound(1)) return 2.0 * nu;
+  const double a = stopping.halfStderr(0, 0), b = stopping.halfStderr(0, 1);
+  const double a2 = a * a, b2 = b * b;
+  return (a2 + b2) * (a2 + b2) / ((a2 * a2 + b2 * b2) / nu);
+}
 
 // ---- the estimator alone, many points ----------------------------------------------------
 
@@ -203,7 +325,9 @@ TEST(AoStatistics, WallEstimatorIsUnbiasedAndHonestInEveryBin) {
                            for (int i = 0; i < count; ++i) out[i] = d.x[i] > a ? 0.0f : kInfinity;
                          },
                          e);
-      judge.add(a, e.visibility[0], wallVisibility(a), e.stderr[0]);
+      const auto& st = estimator.stopping();
+      judge.add(a, e.visibility[0], wallVisibility(a), e.stderr[0], crossFitDof(st, estimator.settings().replicates),
+                st.readRound(0) != st.readRound(1));
     }
     judge.expectHonest(true, points * 9 / 10);
   }
@@ -226,7 +350,9 @@ TEST(AoStatistics, BoxCornerEstimatorIsUnbiasedAndHonestInEveryBin) {
                            for (int i = 0; i < count; ++i) out[i] = d.x[i] > a || d.y[i] > b ? 0.0f : kInfinity;
                          },
                          e);
-      judge.add(std::min(a, b), e.visibility[0], cornerVisibility(a, b), e.stderr[0]);
+      const auto& st = estimator.stopping();
+      judge.add(std::min(a, b), e.visibility[0], cornerVisibility(a, b), e.stderr[0],
+                crossFitDof(st, estimator.settings().replicates), st.readRound(0) != st.readRound(1));
     }
     judge.expectHonest(true, points * 8 / 10);
   }

@@ -12,9 +12,15 @@ namespace fxt {
 
 std::string aoTruthKey(const Scene& scene, const AoSettings& s, std::size_t radiusIndex,
                        AoReference reference) {
+  return aoTruthKeyOf(sceneContentHash(scene), s, radiusIndex, reference);
+}
+
+std::string aoTruthKeyOf(const std::string& sceneHash, const AoSettings& s, std::size_t radiusIndex,
+                         AoReference reference) {
   ContentHash h;
   h.text(reference == AoReference::RayTraced ? "ao" : "ao-heightfield").text(kGroundTruthVersion);
-  h.text(sceneContentHash(scene));
+  if (reference == AoReference::HeightField) h.text(kHeightFieldVersion);
+  h.text(sceneHash);
   h.values(s.radii).value(radiusIndex);
   h.value(static_cast<int>(s.weighting)).value(static_cast<int>(s.sampler));
   h.value(s.replicates).value(s.minSamples).value(s.maxSamples).value(s.targetStderr).value(s.seed);
@@ -27,10 +33,11 @@ AoTruth computeAoTruth(const RayScene& rays, const AoSettings& settings, AoRefer
                               reference == AoReference::HeightField));  // refused up front
   const Scene& scene = rays.scene();
   AoTruth truth;
+  const std::string sceneHash = cache ? sceneContentHash(scene) : std::string();
   if (cache) {
     std::vector<Image> loaded;
     for (std::size_t j = 0; j < settings.radii.size(); ++j) {
-      auto image = cache->load(aoTruthKey(scene, settings, j, reference));
+      auto image = cache->load(aoTruthKeyOf(sceneHash, settings, j, reference));
       if (!image) break;
       loaded.push_back(std::move(*image));
     }
@@ -49,7 +56,7 @@ AoTruth computeAoTruth(const RayScene& rays, const AoSettings& settings, AoRefer
   }
   if (cache) {
     for (std::size_t j = 0; j < settings.radii.size(); ++j) {
-      cache->store(aoTruthKey(scene, settings, j, reference), truth.result.images[j]);
+      cache->store(aoTruthKeyOf(sceneHash, settings, j, reference), truth.result.images[j]);
     }
   }
   return truth;

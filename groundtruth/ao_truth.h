@@ -16,6 +16,14 @@ enum class AoReference { RayTraced, HeightField };
 // looks at all of them), the radius index, the reference kind and the GT code version.
 std::string aoTruthKey(const Scene& scene, const AoSettings& settings, std::size_t radiusIndex,
                        AoReference reference);
+// The same key from sceneContentHash(scene), for callers that make several: hashing a scene
+// reads every vertex and texel (tens of ms for a textured one).
+std::string aoTruthKeyOf(const std::string& sceneHash, const AoSettings& settings, std::size_t radiusIndex,
+                         AoReference reference);
+
+// Bumped whenever the height-field reference changes the numbers it produces (on top of
+// kGroundTruthVersion). hf-2: Embree's non-robust traversal of its quads.
+inline constexpr const char* kHeightFieldVersion = "hf-2";
 
 struct AoTruth {
   AoResult result;

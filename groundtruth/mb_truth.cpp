@@ -33,10 +33,12 @@ Image sharpFrameAsTruth(const Image& sharp, const Scene& scene) {
 
 }  // namespace
 
-std::string mbTruthKey(const Scene& scene, const MbSettings& s) {
+std::string mbTruthKey(const Scene& scene, const MbSettings& s) { return mbTruthKeyOf(sceneContentHash(scene), s); }
+
+std::string mbTruthKeyOf(const std::string& sceneHash, const MbSettings& s) {
   ContentHash h;
   h.text("mb").text(kGroundTruthVersion).text(kMbTruthVersion);
-  h.text(sceneContentHash(scene));
+  h.text(sceneHash);
   h.value(static_cast<int>(s.sampler));
   h.value(s.replicates).value(s.minSamples).value(s.maxSamples).value(s.targetStderr).value(s.seed);
   return h.hex();

@@ -18,6 +18,8 @@ inline constexpr const char* kMbTruthVersion = "mb-2";
 // Hashes the scene's content (shutter included: apply the exposure first, withMbShutter), the
 // sampler and its budget, the seed and the code versions.
 std::string mbTruthKey(const Scene& scene, const MbSettings& settings);
+// The same from sceneContentHash(scene) (hashing a scene reads all of its vertices and texels).
+std::string mbTruthKeyOf(const std::string& sceneHash, const MbSettings& settings);
 
 // True when nothing visible and not the camera moves while the shutter is open (or the
 // exposure is 0): the ground truth is then the sharp frame, exactly, and a plan may skip it.

@@ -91,16 +91,12 @@ class CrossFitStopping {
 
   [[nodiscard]] int half() const { return half_; }  // replicates [0, half) are the first half
   // After round() returned true: the round at which half h was read (the other half's
-  // stopping round) and the standard error of half h's mean there. Halves read at different
-  // rounds have different variances, so the combination has fewer degrees of freedom than
-  // 2 (K/2 - 1) (Welch-Satterthwaite; docs/ground-truth-statistics.md).
-  // (Adaptive stopping only: a fixed budget has no halves.)
+  // stopping round). Halves read at one round have spreads selected small there (both met the
+  // rule), halves read apart large ones: the source of the rule's tails beyond t
+  // (docs/ground-truth-statistics.md). Adaptive stopping only.
   [[nodiscard]] int readRound(int h) const {
     FXT_CHECK(target_ != 0.0);
     return stopped_[1 - h];
-  }
-  [[nodiscard]] double halfStderr(int channel, int h) const {
-    return history_[static_cast<std::size_t>((readRound(h) * C_ + channel) * 2 + h)].stderr;
   }
   [[nodiscard]] double value(int channel) const { return value_[static_cast<std::size_t>(channel)]; }
   [[nodiscard]] double stderr(int channel) const { return error_[static_cast<std::size_t>(channel)]; }

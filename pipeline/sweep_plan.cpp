@@ -86,6 +86,7 @@ void planAo(SweepPlan& plan, std::size_t sceneIndex, const SweepSpec& spec, cons
   std::sort(radii.begin(), radii.end());
   radii.erase(std::unique(radii.begin(), radii.end()), radii.end());
 
+  const std::string sceneHash = sceneContentHash(scene);  // once: it reads every vertex and texel
   for (std::size_t b = 0; b < spec.aoTruths.size(); ++b) {
     AoTruthJob truth;
     truth.scene = sceneIndex;
@@ -93,8 +94,10 @@ void planAo(SweepPlan& plan, std::size_t sceneIndex, const SweepSpec& spec, cons
     truth.settings = spec.aoTruths[b];
     truth.settings.radii = radii;
     for (std::size_t j = 0; j < radii.size(); ++j) {
-      truth.keys.push_back(aoTruthKey(scene, truth.settings, j, AoReference::RayTraced));
-      if (spec.heightField) truth.heightFieldKeys.push_back(aoTruthKey(scene, truth.settings, j, AoReference::HeightField));
+      truth.keys.push_back(aoTruthKeyOf(sceneHash, truth.settings, j, AoReference::RayTraced));
+      if (spec.heightField) {
+        truth.heightFieldKeys.push_back(aoTruthKeyOf(sceneHash, truth.settings, j, AoReference::HeightField));
+      }
     }
     const std::size_t truthIndex = plan.aoTruths.size();
     for (const auto& run : runs) {
@@ -123,13 +126,14 @@ void planMotionBlur(SweepPlan& plan, std::size_t sceneIndex, const SweepSpec& sp
     settings.push_back(motionBlurSettingsFrom(spec.motionBlur[i], fmt::format("motion_blur[{}]", i)));
   }
   const bool sharp = mbTruthIsSharpFrame(scene);
+  const std::string sceneHash = spec.mbTruths.empty() ? std::string() : sceneContentHash(scene);
   for (std::size_t b = 0; b < spec.mbTruths.size(); ++b) {
     MbTruthJob truth;
     truth.scene = sceneIndex;
     truth.budget = b;
     truth.settings = spec.mbTruths[b];
     truth.sharpFrame = sharp;
-    truth.key = sharp ? "sharp:" + sceneContentHash(scene) : mbTruthKey(scene, truth.settings);
+    truth.key = sharp ? "sharp:" + sceneHash : mbTruthKeyOf(sceneHash, truth.settings);
     const std::size_t truthIndex = plan.mbTruths.size();
     for (std::size_t i = 0; i < settings.size(); ++i) {
       RowJob row;

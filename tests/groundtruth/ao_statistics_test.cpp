@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
-#include <map>
 #include <random>
 #include <string>
 #include <tuple>
@@ -178,9 +177,8 @@ class Judge {
     for (int i = 0; i + 1 < 12; ++i) bins_.push_back({edges[i], edges[i + 1]});
   }
 
-  // `dof`: the degrees of freedom of this point's error / stderr (0: K - 1); `apart`: its
-  // halves were read at different rounds.
-  void add(double a, double estimate, double truth, double stderr, double dof = 0.0, bool apart = false) {
+  // `halves`: where known, whether the point's halves were read at one round (1) or apart (2).
+  void add(double a, double estimate, double truth, double stderr, int halves = 0) {
     if (truth == 1.0) {
       ++open_;
       openWrong_ += estimate != 1.0;
@@ -190,20 +188,11 @@ class Judge {
     ++occluded_;
     z4_ += std::abs(z) > 4.0;
     z6_ += std::abs(z) > 6.0;
-    if (dof > 0.0) {
-      // The tails Student's t at the point's own degrees of freedom predicts (tabulated in
-      // steps of 0.25: the tail integral is slow).
-      const int slot = static_cast<int>(std::lround(dof * 4.0));
-      auto it = tails_.find(slot);
-      if (it == tails_.end()) it = tails_.emplace(slot, std::pair{studentTail(4.0, slot / 4.0), studentTail(6.0, slot / 4.0)}).first;
-      ownP4_ += it->second.first;
-      ownP6_ += it->second.second;
-      Group& g = apart ? apart_ : together_;
+    if (halves > 0) {
+      Group& g = halves == 2 ? apart_ : together_;
       ++g.n;
       g.z4 += std::abs(z) > 4.0;
       g.z6 += std::abs(z) > 6.0;
-      g.p4 += it->second.first;
-      g.p6 += it->second.second;
     }
     for (Bin& b : bins_) {
       if (a >= b.lo && a < b.hi) ++b.n, b.sum += error, b.sum2 += error * error;
@@ -260,13 +249,14 @@ class Judge {
     EXPECT_LE(z4_, 2.0 * n4);
     EXPECT_GE(z4_, 0.5 * n4);
     EXPECT_LE(z6_, poissonQuantile999(2.0 * n6));
+    // Where the tails come from: halves read at one round have spreads selected small there
+    // (both met the rule), halves read apart large ones (crossFitNull).
     if (together_.n + apart_.n > 0) {
       for (const auto& [what, g] : {std::pair{"halves read together", &together_}, {"halves read apart", &apart_}}) {
-        std::cout << "[ measured ]   " << what << ": " << g->n << " points, |z| > 4: " << g->z4 << " (own dof predict "
-                  << g->p4 << ", t" << dof_ << " " << g->n * studentTail(4.0, dof_) << "), |z| > 6: " << g->z6 << " ("
-                  << g->p6 << ", " << g->n * studentTail(6.0, dof_) << ")\n";
+        std::cout << "[ measured ]   " << what << ": " << g->n << " points, |z| > 4: " << g->z4 << " (t" << dof_ << " "
+                  << g->n * studentTail(4.0, dof_) << "), |z| > 6: " << g->z6 << " (" << g->n * studentTail(6.0, dof_)
+                  << ")\n";
       }
-      std::cout << "[ measured ]   own dof predict |z| > 4: " << ownP4_ << ", |z| > 6: " << ownP6_ << "\n";
     }
   }
 
@@ -282,23 +272,14 @@ class Judge {
   int occluded_ = 0, open_ = 0, openWrong_ = 0, z4_ = 0, z6_ = 0;
   struct Group {
     int n = 0, z4 = 0, z6 = 0;
-    double p4 = 0.0, p6 = 0.0;
   };
   Group together_, apart_;
-  double ownP4_ = 0.0, ownP6_ = 0.0;
-  std::map<int, std::pair<double, double>> tails_;
 };
 
-// The degrees of freedom of a cross-fitted estimate (Welch-Satterthwaite): two halves of
-// K/2 replicates, each t with K/2 - 1, combined as sqrt(a^2 + b^2) / 2. Equal variances
-// (halves read at one round) give 2 (K/2 - 1); halves read at different rounds have
-// different variances, and the larger dominates: fewer, down to K/2 - 1.
-double crossFitDof(const CrossFitStopping& stopping, int replicates) {
-  const double nu = replicates / 2 - 1;
-  if (stopping.readRound(0) == stopping.readRound(1)) return 2.0 * nu;
-  const double a = stopping.halfStderr(0, 0), b = stopping.halfStderr(0, 1);
-  const double a2 = a * a, b2 = b * b;
-  return (a2 + b2) * (a2 + b2) / ((a2 * a2 + b2 * b2) / nu);
+// 1 where the last estimate's halves were read at one round, 2 where apart.
+int halvesOf(const AoEstimator& estimator) {
+  const CrossFitStopping& st = estimator.stopping();
+  return st.readRound(0) == st.readRound(1) ? 1 : 2;
 }
 
 // ---- the estimator alone, many points ----------------------------------------------------
@@ -325,9 +306,7 @@ TEST(AoStatistics, WallEstimatorIsUnbiasedAndHonestInEveryBin) {
                            for (int i = 0; i < count; ++i) out[i] = d.x[i] > a ? 0.0f : kInfinity;
                          },
                          e);
-      const auto& st = estimator.stopping();
-      judge.add(a, e.visibility[0], wallVisibility(a), e.stderr[0], crossFitDof(st, estimator.settings().replicates),
-                st.readRound(0) != st.readRound(1));
+      judge.add(a, e.visibility[0], wallVisibility(a), e.stderr[0], halvesOf(estimator));
     }
     judge.expectHonest(true, points * 9 / 10);
   }
@@ -350,9 +329,7 @@ TEST(AoStatistics, BoxCornerEstimatorIsUnbiasedAndHonestInEveryBin) {
                            for (int i = 0; i < count; ++i) out[i] = d.x[i] > a || d.y[i] > b ? 0.0f : kInfinity;
                          },
                          e);
-      const auto& st = estimator.stopping();
-      judge.add(std::min(a, b), e.visibility[0], cornerVisibility(a, b), e.stderr[0],
-                crossFitDof(st, estimator.settings().replicates), st.readRound(0) != st.readRound(1));
+      judge.add(std::min(a, b), e.visibility[0], cornerVisibility(a, b), e.stderr[0], halvesOf(estimator));
     }
     judge.expectHonest(true, points * 8 / 10);
   }

@@ -153,9 +153,10 @@ HeightFieldMesh::HeightFieldMesh(const Image& gbuffer, const PinholeCamera& came
     }
   }
 
-  // Embree quads (a triangle: its last vertex twice). Every quad here is planar (a patch on its
-  // pixels' plane, a wall on a side plane through the eye), so the diagonal Embree splits it
-  // on does not matter; one quad is one primitive where two triangles were two.
+  // Embree quads (a triangle: its last vertex twice). Patches lie on their pixels' plane and
+  // walls on a side plane through the eye, so the diagonal Embree splits a quad on does not
+  // matter; one quad is one primitive where two triangles were two. A clamped pixel's corners
+  // are not on one plane: it stays two triangles, split as before.
   std::vector<unsigned> quads;
   quads.reserve(pixels * 4 * 3);
   auto vertex = [](std::size_t k, int c) { return static_cast<unsigned>(4 * k + static_cast<std::size_t>(c)); };
@@ -222,7 +223,8 @@ HeightFieldMesh::HeightFieldMesh(const Image& gbuffer, const PinholeCamera& came
       const std::size_t k = index(x, y);
       if (sky[k] || covered[k]) continue;
       if (clamped[k]) {
-        quad(vertex(k, 0), vertex(k, 1), vertex(k, 2), vertex(k, 3));
+        triangle(vertex(k, 0), vertex(k, 1), vertex(k, 2));
+        triangle(vertex(k, 0), vertex(k, 2), vertex(k, 3));
         covered[k] = true;
         continue;
       }

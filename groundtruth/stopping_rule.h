@@ -90,6 +90,14 @@ class CrossFitStopping {
   }
 
   [[nodiscard]] int half() const { return half_; }  // replicates [0, half) are the first half
+  // After round() returned true: the round at which half h was read (the other half's
+  // stopping round). Halves read at one round have spreads selected small there (both met the
+  // rule), halves read apart large ones: the source of the rule's tails beyond t
+  // (docs/ground-truth-statistics.md). Adaptive stopping only.
+  [[nodiscard]] int readRound(int h) const {
+    FXT_CHECK(target_ != 0.0);
+    return stopped_[1 - h];
+  }
   [[nodiscard]] double value(int channel) const { return value_[static_cast<std::size_t>(channel)]; }
   [[nodiscard]] double stderr(int channel) const { return error_[static_cast<std::size_t>(channel)]; }
 

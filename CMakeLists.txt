@@ -36,7 +36,7 @@ set(FXTRUTH_BUILTIN_SCENE_DIR "${CMAKE_SOURCE_DIR}/scenes/library")
 
 add_subdirectory(core)
 add_subdirectory(scenes)
-foreach(dir groundtruth effects metrics pipeline app)
+foreach(dir groundtruth effects metrics pipeline report app)
   if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -9,6 +9,7 @@ add_executable(fxtruth
   verb_truth_mb.cpp
   verb_sweep.cpp
   verb_gate.cpp
+  verb_report.cpp
 )
-target_link_libraries(fxtruth PRIVATE fxtruth::pipeline fxtruth::effects fxtruth::groundtruth fxtruth::scenes fxtruth::core
+target_link_libraries(fxtruth PRIVATE fxtruth::report fxtruth::pipeline fxtruth::effects fxtruth::groundtruth fxtruth::scenes fxtruth::core
                       CLI11::CLI11 TBB::tbb fxtruth_warnings)

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   fxt::app::addTruthVerb(app, run, global);
   fxt::app::addSweepVerbs(app, run, global);
   fxt::app::addGateVerbs(app, run, global);
+  fxt::app::addReportVerb(app, run, global);
 
   try {
     app.parse(argc, argv);

@@ -5,8 +5,10 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 
 #include "app/resolution_option.h"
+#include "app/report_line.h"
 #include "app/verbs.h"
 #include "core/error.h"
 #include "pipeline/baseline.h"
@@ -31,6 +33,7 @@ struct GateArgs {
   std::vector<int> resolution;
   std::vector<std::string> filter;
   bool gateTime = false;
+  bool noReport = false;
   std::string gateDir;  // approve: the gate's output folder
 };
 
@@ -132,10 +135,13 @@ int runGate(const GateArgs& a, const GlobalOptions& global) {
   const SweepOutcome outcome = runSweep(spec, options, [&](const RowContext& row) { judge(row); });
   const GateVerdict verdict = judge.finish(outcome.versions, options.filter);
   writeGateReports(verdict, spec.name, gate.output);
+  std::optional<report::ReportSummary> written;
+  if (!a.noReport) written = report::writeReport(gate.output, {a.baseline, options.cache});
   if (!global.quiet) {
     fmt::print("{}", gateSummaryMarkdown(verdict, spec.name));
     fmt::print("\n-> {}/junit.xml, summary.md, verdict.json{}; candidate/ for `fxtruth baseline approve`\n",
                gate.output.string(), verdict.failed ? ", heatmaps/" : "");
+    if (written) printReportWritten(*written);
   }
   return verdict.status == GateStatus::Fail ? 1 : 0;
 }
@@ -159,6 +165,7 @@ void addGateVerbs(CLI::App& app, VerbRun& run, const GlobalOptions& global) {
   addCommonOptions(gate, *g, true);
   gate->add_option("--tolerances", g->tolerances, "Tolerances JSON (default: built in; sweeps/gate.tolerances.json)");
   gate->add_flag("--gate-time", g->gateTime, "Also fail on device-time growth (median of the timing repeats)");
+  gate->add_flag("--no-report", g->noReport, "Skip the HTML report (OUTPUT/report/index.html)");
   gate->callback([&run, &global, g] { run = [&global, g] { return runGate(*g, global); }; });
 
   auto* baseline = app.add_subcommand("baseline", "Create, update or approve a gate's baseline");

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 
+#include "app/report_line.h"
 #include "app/resolution_option.h"
 #include "app/verbs.h"
 #include "core/error.h"
@@ -21,6 +23,7 @@ struct SweepArgs {
   std::vector<int> resolution;
   bool dryRun = false;
   bool noImages = false;
+  bool noReport = false;
   std::vector<std::string> filter;
 };
 
@@ -46,6 +49,8 @@ int runSweepVerb(const SweepArgs& a, const GlobalOptions& global) {
     return 0;
   }
   const SweepOutcome outcome = runSweep(spec, options);
+  std::optional<report::ReportSummary> written;
+  if (!a.noReport) written = report::writeReport(options.output, {{}, options.cache});
   if (global.quiet) return 0;
   fmt::print("{}", formatSummaryTable(outcome.rows));
   fmt::print("\n{} rows ({} computed, {} reused); ground truth {} computed, {} from the cache; "
@@ -56,6 +61,7 @@ int runSweepVerb(const SweepArgs& a, const GlobalOptions& global) {
   fmt::print("-> {}/: results.csv (wide), results_long.csv (tidy), results_ao.csv, "
              "results_motion_blur.csv, results.json, run.json, pareto.csv, summary.md\n",
              options.output.string());
+  if (written) printReportWritten(*written);
   return 0;
 }
 
@@ -65,6 +71,7 @@ void addOptions(CLI::App* cmd, SweepArgs& a) {
   cmd->add_option("--resolution", a.resolution, "Override every scene's WIDTH HEIGHT")->expected(2);
   cmd->add_flag("--dry-run", a.dryRun, "Print the plan and what the cache holds; run nothing");
   cmd->add_flag("--no-images", a.noImages, "Skip the shader-output and error-map EXRs");
+  cmd->add_flag("--no-report", a.noReport, "Skip the HTML report (OUTPUT/report/index.html; `fxtruth report` writes it later)");
   cmd->add_option("--filter", a.filter,
                   "Only rows matching KEY=GLOB (KEY: scene, effect, setting; repeatable: one key's "
                   "globs OR, different keys AND)");

@@ -39,6 +39,8 @@ void addTruthVerb(CLI::App& app, VerbRun& run, const GlobalOptions& global);
 void addSweepVerbs(CLI::App& app, VerbRun& run, const GlobalOptions& global);
 // `gate` and `baseline create|update|approve` (app/verb_gate.cpp).
 void addGateVerbs(CLI::App& app, VerbRun& run, const GlobalOptions& global);
+// `report DIR` (app/verb_report.cpp).
+void addReportVerb(CLI::App& app, VerbRun& run, const GlobalOptions& global);
 // `truth mb`, registered by addTruthVerb on its `truth` subcommand.
 void addTruthMbCommand(CLI::App& truth, VerbRun& run, const GlobalOptions& global);
 

@@ -19,6 +19,7 @@ add_library(fxtruth_pipeline
   sweep_outputs.cpp
   sweep_runner.cpp
   baseline.cpp
+  heatmap_png.cpp
   gate.cpp
   gate_reports.cpp
 )

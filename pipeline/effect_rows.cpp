@@ -15,6 +15,7 @@
 #include "groundtruth/ao_integrator.h"
 #include "groundtruth/gbuffer.h"
 #include "metrics/ao_decomposition.h"
+#include "pipeline/heatmap_png.h"
 #include "pipeline/row_columns.h"
 
 namespace fxt {
@@ -71,12 +72,46 @@ metrics::ComparisonConfig motionBlurComparisonConfig(const Image& sharp, bool sh
 
 namespace {
 
+// The row's output and error maps as EXR (the error map's header names the row: scene,
+// setting, truth, versions), and PNG previews beside them: the output as the effect shows it,
+// and |error| as a magma heatmap (pipeline/heatmap_png.h).
 void writeImages(const SweepSession& session, const SweepPlan& plan, const RowJob& row, const Image& candidate,
-                 const metrics::ComparisonResult& result) {
+                 const metrics::ComparisonResult& result, const std::string& truthKey,
+                 const std::vector<std::string>& shown) {
   if (!session.options.images) return;
   const fs::path stem = session.options.output / "images" / rowImageStem(plan, row);
   writeExr(candidate, stem.string() + ".exr");
-  if (result.errorMaps) writeExr(*result.errorMaps, stem.string() + ".error.exr");
+  writePng(candidate, shown, stem.string() + ".png");
+  if (!result.errorMaps) return;
+  Image errors = *result.errorMaps;
+  auto& meta = errors.metadata();
+  const PlannedScene& scene = plan.scenes[row.scene];
+  meta["fxtruth.scene"] = scene.scene.name;
+  meta["fxtruth.scene_id"] = scene.id;
+  meta["fxtruth.effect"] = effectKindName(row.effect);
+  meta["fxtruth.setting"] = row.setting;
+  meta["fxtruth.row_key"] = row.key;
+  meta["fxtruth.truth_key"] = truthKey;
+  meta["fxtruth.version.fxtruth"] = session.versions.fxtruth;
+  meta["fxtruth.version.embree"] = session.versions.embree;
+  meta["fxtruth.version.glslang"] = session.versions.glslang;
+  meta["fxtruth.version.device"] = session.versions.device;
+  meta["fxtruth.version.shaders"] = session.versions.shadersHash;
+  writeExr(errors, stem.string() + ".error.exr");
+  // |error| over [0, its 99th percentile], so one hot pixel does not flatten the rest.
+  const auto abs = errors.channel(metrics::errormap::kAbs);
+  std::vector<float> finite;
+  for (const float v : abs) {
+    if (std::isfinite(v)) finite.push_back(v);
+  }
+  double top = 0.0;
+  if (!finite.empty()) {
+    const auto k = static_cast<std::ptrdiff_t>(0.99 * static_cast<double>(finite.size() - 1));
+    std::nth_element(finite.begin(), finite.begin() + k, finite.end());
+    top = finite[static_cast<std::size_t>(k)];
+  }
+  writeHeatmapPng(abs, errors.width(), errors.height(), top, "|error| (clipped at its 99th percentile; grey: masked)",
+                  stem.string() + ".error.png");
 }
 
 }  // namespace
@@ -128,7 +163,7 @@ ComputedRow computeAoRow(SweepSession& session, const SweepPlan& plan, const Row
   addAoTruthSettingColumns(row, truth.job.settings);
   addTruthImageColumns(row, truth.truth, aochannel::kStderr, aochannel::kSamples);
   session.versions.addTo(row);
-  writeImages(session, plan, job, candidate, result);
+  writeImages(session, plan, job, candidate, result, truth.job.keys[job.radiusIndex], {aochannels::kVisibility});
   session.outputs.store(job.key, candidate);
   return {std::move(row), candidate};
 }
@@ -166,7 +201,8 @@ ComputedRow computeMotionBlurRow(SweepSession& session, const SweepPlan& plan, c
   addMbTruthSettingColumns(row, truthJob.settings, scene.shutter.exposure);
   addTruthImageColumns(row, truth.blurred, mbchannel::kStderr, mbchannel::kSamples);
   session.versions.addTo(row);
-  writeImages(session, plan, job, candidate, result);
+  writeImages(session, plan, job, candidate, result, truthJob.key,
+              {mbchannels::kColor[0], mbchannels::kColor[1], mbchannels::kColor[2]});
   session.outputs.store(job.key, candidate);
   return {std::move(row), candidate};
 }

@@ -10,6 +10,7 @@
 #include "core/file_name.h"
 #include "core/image_io.h"
 #include "metrics/comparison.h"
+#include "pipeline/heatmap_png.h"
 #include "pipeline/row_columns.h"
 
 namespace fxt {
@@ -110,51 +111,6 @@ OutputDiff outputDiff(const Image& candidate, const Image& baseline, const metri
   return d;
 }
 
-// Control points sampled from matplotlib's magma (van der Walt and Smith 2015), sRGB,
-// interpolated linearly: perceptually ordered, readable in grey.
-constexpr std::array<std::array<float, 3>, 9> kMagma = {{{0.001f, 0.000f, 0.014f},
-                                                         {0.078f, 0.054f, 0.212f},
-                                                         {0.232f, 0.060f, 0.437f},
-                                                         {0.390f, 0.100f, 0.502f},
-                                                         {0.550f, 0.161f, 0.506f},
-                                                         {0.716f, 0.215f, 0.475f},
-                                                         {0.868f, 0.288f, 0.409f},
-                                                         {0.967f, 0.439f, 0.360f},
-                                                         {0.987f, 0.991f, 0.750f}}};
-
-std::array<float, 3> magma(double t) {
-  t = std::clamp(t, 0.0, 1.0) * (kMagma.size() - 1);
-  const std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(t), kMagma.size() - 2);
-  const float f = static_cast<float>(t - double(i));
-  std::array<float, 3> c{};
-  for (int k = 0; k < 3; ++k) c[k] = kMagma[i][k] + f * (kMagma[i + 1][k] - kMagma[i][k]);
-  return c;
-}
-
-// The difference as a magma heatmap over [0, max], a colorbar of 8 rows under it, masked
-// pixels grey.
-void writeHeatmap(const Image& heat, double maxDiff, const fs::path& path) {
-  const int w = heat.width(), h = heat.height(), bar = std::max(4, h / 12);
-  Image png(w, h + bar);
-  auto r = png.addChannel("R"), g = png.addChannel("G"), b = png.addChannel("B");
-  const auto d = heat.channel("diff");
-  const auto put = [&](std::size_t i, std::array<float, 3> srgb) {
-    r[i] = srgbToLinear(srgb[0]), g[i] = srgbToLinear(srgb[1]), b[i] = srgbToLinear(srgb[2]);
-  };
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = heat.index(x, y);
-      put(png.index(x, y), std::isfinite(d[i]) ? magma(maxDiff > 0 ? d[i] / maxDiff : 0.0)
-                                               : std::array<float, 3>{0.5f, 0.5f, 0.5f});
-    }
-  }
-  for (int y = h; y < h + bar; ++y) {
-    for (int x = 0; x < w; ++x) put(png.index(x, y), magma(w > 1 ? double(x) / (w - 1) : 0.0));
-  }
-  png.metadata()["fxtruth.heatmap"] = fmt::format("|candidate - baseline|, 0 (left of the bar) to {} (right)", maxDiff);
-  writePng(png, {"R", "G", "B"}, path);
-}
-
 double truthMetric(const ResultRow& row, const std::string& mask, const std::string& metric) {
   const auto get = [&](const std::string& m) { return row.number(mask + "." + m).value_or(std::nan("")); };
   if (metric == "abs_bias") return std::abs(get("bias"));
@@ -248,7 +204,8 @@ void GateJudge::operator()(const RowContext& ctx) {
                                        [](const GateCheck& c) { return c.level == Limit::Level::Fail; });
       if (failing && maskName == "all" && d.maxDiff > 0.0) {
         v.heatmap = "heatmaps/" + safeFileStem(v.id) + ".png";
-        writeHeatmap(d.heat, d.maxDiff, options_.output / v.heatmap);
+        writeHeatmapPng(d.heat.channel("diff"), d.heat.width(), d.heat.height(), d.maxDiff,
+                        "|candidate - baseline|", options_.output / v.heatmap);
       }
     }
   }

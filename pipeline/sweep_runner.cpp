@@ -92,7 +92,9 @@ class PlanRunner {
     (truth.fromCache ? outcome_.truthReused : outcome_.truthComputed) += 1;
     outcome_.groundTruthSeconds += watch.seconds();
     if (session_.options.images && !truth.sharpFrame) {
-      writeExr(truth.blurred, session_.options.output / "images" / (mbTruthImageStem(plan_, job) + ".exr"));
+      const fs::path stem = session_.options.output / "images" / mbTruthImageStem(plan_, job);
+      writeExr(truth.blurred, stem.string() + ".exr");
+      writePng(truth.blurred, {mbchannel::kColor[0], mbchannel::kColor[1], mbchannel::kColor[2]}, stem.string() + ".png");
     }
     return truth;
   }
@@ -139,7 +141,11 @@ class PlanRunner {
       for (std::size_t j = 0; j < job.settings.radii.size(); ++j) {
         const fs::path stem = session_.options.output / "images" / aoTruthImageStem(plan_, job, j);
         writeExr(truth.result.images[j], stem.string() + ".exr");
-        if (heightField) writeExr(heightField->result.images[j], stem.string() + ".heightfield.exr");
+        writePng(truth.result.images[j], {aochannel::kVisibility}, stem.string() + ".png");
+        if (heightField) {
+          writeExr(heightField->result.images[j], stem.string() + ".heightfield.exr");
+          writePng(heightField->result.images[j], {aochannel::kVisibility}, stem.string() + ".heightfield.png");
+        }
       }
     }
     const AoCamera camera = aoCamera(scene.worldTransform(scene.camera.node, scene.shutter.center),

@@ -40,13 +40,17 @@ def run(*args):
         raise SystemExit(f"fxtruth {' '.join(args)} failed ({result.returncode}): {result.stderr}")
 
 
-def exr_values(path, x, y):
-    """Channel name -> value at pixel (x, y), from oiiotool."""
+def exr_pixels(path):
+    """{(x, y): {channel: value}} of an EXR, from iinfo and oiiotool."""
     info = subprocess.run(["iinfo", "-v", path], capture_output=True, text=True, check=True).stdout
     channels = re.search(r"channel list: (.*)", info).group(1).split(", ")
     dump = subprocess.run(["oiiotool", "--dumpdata", path], capture_output=True, text=True, check=True).stdout
-    line = re.search(rf"Pixel \({x}, {y}\): (.*)", dump).group(1)
-    return dict(zip(channels, (float(v) for v in line.split())))
+    return {(int(m.group(1)), int(m.group(2))): dict(zip(channels, (float(v) for v in m.group(3).split())))
+            for m in re.finditer(r"Pixel \((\d+), (\d+)\): (.*)", dump)}
+
+
+def exr_values(path, x, y):
+    return exr_pixels(path)[(x, y)]
 
 
 def close(shown, expected, what):
@@ -179,8 +183,14 @@ def main():
             ActionChains(driver).send_keys(" ").perform()
             check(canvas.screenshot_as_png == shown_a, f"{page}: space flips back to A")
             check(driver.execute_script("return FXT.viewer.fit * 64 >= 16"), f"{page}: zoom reaches 16x")
-            # Readout at a known pixel, through the mouse.
+            # Readout at a known pixel, through the mouse: an AO row picks a partly occluded one.
+            stem = os.path.join(out, "images")
+            ao_truth = os.path.join(stem, f"{row['scene_id']}.truth.ao.r0.5.{row['gt.key'][:8]}.exr")
             px, py = 40, 25
+            if row["effect"] == "ao":
+                px, py = next(xy for xy, v in sorted(exr_pixels(ao_truth).items(), key=lambda kv: (kv[0][1], kv[0][0]))
+                              if 0.2 < v["ao.V"] < 0.9 and 4 <= xy[0] < 60)
+                print(f"{page}: readout pixel ({px}, {py})")
             fit = driver.execute_script("return FXT.viewer.fit")
             width, height = canvas.size["width"], canvas.size["height"]
             ActionChains(driver).move_to_element_with_offset(
@@ -189,16 +199,15 @@ def main():
             check(where == [px, py], f"{page}: the readout follows the cursor to pixel ({px}, {py}): {where}")
             cell = lambda layer: driver.execute_script(
                 f"const r = document.querySelector('#readout-table tr[data-layer=\"{layer}\"] td'); return r && r.textContent")
-            stem = os.path.join(out, "images")
             if row["effect"] == "ao":
-                truth = exr_values(os.path.join(stem, f"{row['scene_id']}.truth.ao.r{row['radius']:g}.{row['gt.key'][:8]}.exr"), px, py)
+                truth = exr_values(ao_truth, px, py)
                 close(cell("truth"), [truth["ao.V"], truth["ao.stderr"]], f"{page}: truth +- stderr")
                 shader = exr_values(os.path.join(
                     stem, f"{row['scene_id']}.ao.r{row['radius']:g}.dx11_taps_8.{row['row_key'][:8]}.exr"), px, py)
                 close(cell("shader"), [shader["ao.V"]], f"{page}: shader")
                 close(cell("error"), [shader["ao.V"] - truth["ao.V"]], f"{page}: error")
             else:
-                names = [n for n in os.listdir(stem) if ".truth.mb." in n]
+                names = [n for n in os.listdir(stem) if ".truth.mb." in n and n.endswith(".exr")]
                 truth = exr_values(os.path.join(stem, names[0]), px, py)
                 close(cell("truth"), [truth["mb.R"], truth["mb.G"], truth["mb.B"], truth["mb.stderr"]], f"{page}: truth +- stderr")
             # Zooming keeps the nearest-neighbour look: at 16x one pixel is a 48-px block.

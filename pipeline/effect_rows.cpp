@@ -86,17 +86,17 @@ void writeImages(const SweepSession& session, const SweepPlan& plan, const RowJo
   Image errors = *result.errorMaps;
   auto& meta = errors.metadata();
   const PlannedScene& scene = plan.scenes[row.scene];
-  meta["fxtruth.scene"] = scene.scene.name;
-  meta["fxtruth.scene_id"] = scene.id;
-  meta["fxtruth.effect"] = effectKindName(row.effect);
-  meta["fxtruth.setting"] = row.setting;
-  meta["fxtruth.row_key"] = row.key;
-  meta["fxtruth.truth_key"] = truthKey;
-  meta["fxtruth.version.fxtruth"] = session.versions.fxtruth;
-  meta["fxtruth.version.embree"] = session.versions.embree;
-  meta["fxtruth.version.glslang"] = session.versions.glslang;
-  meta["fxtruth.version.device"] = session.versions.device;
-  meta["fxtruth.version.shaders"] = session.versions.shadersHash;
+  meta["scene"] = scene.scene.name;
+  meta["scene_id"] = scene.id;
+  meta["effect"] = effectKindName(row.effect);
+  meta["setting"] = row.setting;
+  meta["row_key"] = row.key;
+  meta["truth_key"] = truthKey;
+  meta["version.fxtruth"] = session.versions.fxtruth;
+  meta["version.embree"] = session.versions.embree;
+  meta["version.glslang"] = session.versions.glslang;
+  meta["version.device"] = session.versions.device;
+  meta["version.shaders"] = session.versions.shadersHash;
   writeExr(errors, stem.string() + ".error.exr");
   // |error| over [0, its 99th percentile], so one hot pixel does not flatten the rest.
   const auto abs = errors.channel(metrics::errormap::kAbs);

@@ -66,8 +66,10 @@ std::string rowPageHtml(std::size_t row, std::size_t truth) {
 <button id="zoom-reset" type="button">fit</button>
 </div>
 <p class="hint">Keys: space flips A/B, 1 shows A, 2 shows B, w wipe, +/- zoom, 0 fit. Drag to pan, wheel to zoom (nearest-neighbour, up to 64x); every view below follows.</p>
+<div class="compare-row">
 <div id="compare"><canvas id="compare-canvas"></canvas><input id="wipe" type="range" min="0" max="1000" value="500" aria-label="wipe position"></div>
 <div id="readout"><table id="readout-table" class="kv"></table></div>
+</div>
 <div id="legend"></div>
 <div id="panels"></div>
 </section>

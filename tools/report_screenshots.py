@@ -23,22 +23,25 @@ def pick(rows, effect, setting):
     return next(r for r in rows if r["effect"] == effect)
 
 
-def main(report, target, ao_scene="cornell-box", mb_scene="boombox"):
+def main(report, target, ao_scene="suzanne", mb_scene="boombox"):
     os.makedirs(target, exist_ok=True)
     rows = rows_of(report)
     driver = report_browser.start(1500, 1100)
     try:
         report_browser.open_page(driver, os.path.join(report, "index.html"))
-        report_browser.full_page_png(driver, os.path.join(target, "report-overview.png"), 2600)
+        report_browser.full_page_png(driver, os.path.join(target, "report-overview.png"), 2400)
         for effect, scene, name in (("ao", ao_scene, "report-row-ao.png"), ("motion_blur", mb_scene, "report-row-mb.png")):
             candidates = [r for r in rows if r["effect"] == effect and r["scene_id"] == scene] or \
                          [r for r in rows if r["effect"] == effect]
+            # The largest radius: where a screen-space effect misses the most.
+            if effect == "ao":
+                top = max(r["radius"] for r in candidates)
+                candidates = [r for r in candidates if r["radius"] == top]
             row = pick(candidates, effect, "dx11")
             driver.set_window_size(1500, 1100)
             report_browser.open_page(driver, os.path.join(report, row["page"]))
-            # A wipe of truth against the shader, zoomed 2x on the middle, the cursor's readout.
-            driver.execute_script("FXT.viewer.zoomAt(2, FXT.viewer.width / 2, FXT.viewer.height / 2, true);"
-                                  "FXT.viewer.readout(Math.floor(FXT.viewer.width / 2), Math.floor(FXT.viewer.height / 2))")
+            # A wipe of truth against the shader, and the readout of the middle pixel.
+            driver.execute_script("FXT.viewer.readout(Math.floor(FXT.viewer.width / 2), Math.floor(FXT.viewer.height / 2))")
             report_browser.full_page_png(driver, os.path.join(target, name), 1800)
     finally:
         driver.quit()

@@ -12,7 +12,10 @@ FXT.startOverview = async function () {
   FXT.showVerdict(data.verdict);
   FXT.showRun(run);
   FXT.showRows(data.columns, data.rows);
+  // When the table was there, and when the last plot was: the browser test reports both.
+  document.body.dataset.tableMs = Math.round(performance.now());
   await FXT.showPlots(data.plots);
+  document.body.dataset.plotsMs = Math.round(performance.now());
 };
 
 FXT.showVerdict = function (verdict) {
@@ -169,6 +172,6 @@ FXT.showPlots = async function (plots) {
       }
     });
     FXT.views[plot.id] = view;
-    await view.runAsync();
   }
+  await Promise.all(Object.values(FXT.views).map((v) => v.runAsync()));
 };

@@ -130,6 +130,14 @@ def main():
             check(marks > 10, f"plot {pid}: drawn ({marks} paths and lines)")
             if pid != "plot-stderr":
                 check(points > 0, f"plot {pid}: has points ({points})")
+        print("overview: table after {} ms, plots after {} ms".format(
+            *driver.execute_script("return [document.body.dataset.tableMs, document.body.dataset.plotsMs]")))
+        # Hovering a point shows its setting.
+        point = driver.find_element("css selector", "#plot-pareto .mark-symbol path")
+        ActionChains(driver).move_to_element(point).perform()
+        time.sleep(0.3)
+        tip = driver.execute_script("const t = document.getElementById('tooltip'); return [t.hidden, t.textContent]")
+        check(not tip[0] and "setting: " in tip[1], f"overview: hovering a point shows its setting ({tip[1]})")
         # Sorting by RMSE orders the rows.
         driver.find_element("css selector", "th[data-column='all.rmse']").click()
         order = driver.execute_script(

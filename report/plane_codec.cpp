@@ -45,9 +45,9 @@ nlohmann::json encodePlane(std::span<const float> values, int width, int height)
   const uLong rawSize = static_cast<uLong>(halves.size() * sizeof(std::uint16_t));
   uLongf packedSize = compressBound(rawSize);
   std::string packed(packedSize, '\0');
-  // Level 6: most of level 9's size at a fraction of its time (the report is written at the
-  // end of every run).
-  if (compress2(reinterpret_cast<Bytef*>(packed.data()), &packedSize, raw, rawSize, 6) != Z_OK) {
+  // Level 1: the report is written at the end of every run; on the default run level 6 makes
+  // it 4% smaller (9.1 against 9.5 MB) for 15% more of its CPU time.
+  if (compress2(reinterpret_cast<Bytef*>(packed.data()), &packedSize, raw, rawSize, 1) != Z_OK) {
     throw makeError("report: zlib failed to compress a {}x{} plane", width, height);
   }
   packed.resize(packedSize);

@@ -101,7 +101,6 @@ PlotSpec scatter(const std::string& id, const std::string& title, const json& va
   json scales = colorScales("points");
   scales.push_back(scale("x", xType, {{"data", "points"}, {"field", xField}}, "width"));
   scales.push_back(scale("y", "log", {{"data", "points"}, {"field", "rmse"}}, "height"));
-  if (xType == "band" || xType == "point") scales.back() = scales.back();
   spec["scales"] = scales;
   spec["axes"] = json::array({axis("bottom", "x", xTitle), axis("left", "y", yTitle)});
   spec["legends"] = legends();
@@ -153,6 +152,8 @@ std::vector<PlotSpec> plotSpecs(const json& rows, const std::vector<StderrHistog
     scales.push_back(scale("y", "log", {{"data", "points"}, {"field", "rmse"}}, "height"));
     spec["scales"] = scales;
     spec["axes"] = json::array({axis("bottom", "x", "effect / tier"), axis("left", "y", rmseTitle)});
+    spec["axes"][0]["labelAngle"] = -30;
+    spec["axes"][0]["labelAlign"] = "right";
     spec["legends"] = legends();
     spec["marks"] = json::array({symbols("points", {{"scale", "x"}, {"field", "group"}}, {{"scale", "y"}, {"field", "rmse"}})});
     plots.push_back({"plot-tier", "Error per tier", spec});

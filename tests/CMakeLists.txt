@@ -84,8 +84,10 @@ add_dependencies(hardening_tests fxtruth)
 # report: the library's unit tests, and the report in a real browser (Debian's chromium and
 # chromedriver through the system Python's Selenium; either missing is a failure).
 fxtruth_test(report_tests
-  SOURCES report/report_test.cpp
+  SOURCES report/report_test.cpp report/report_cli_test.cpp
   LIBS fxtruth::report fxtruth::core nlohmann_json::nlohmann_json GTest::gmock)
+target_compile_definitions(report_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
+add_dependencies(report_tests fxtruth)
 set(FXTRUTH_SYSTEM_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python with python3-selenium, for the report's browser test")
 add_test(NAME report.browser
          COMMAND ${FXTRUTH_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/report_browser_test.py

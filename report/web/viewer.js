@@ -120,8 +120,10 @@ FXT.buildLayers = async function (data, truth) {
   if (L.flip) layers.push({id: "flip", label: "FLIP", kind: "heat", map: "magma", planes: [await FXT.decodePlane(L.flip)], lo: 0, hi: 1});
   if (L.baseline_diff) {
     const d = await FXT.decodePlane(L.baseline_diff);
-    const m = Math.max(FXT.quantile(d, 1, Math.abs), 1e-6);
-    layers.push({id: "baseline-diff", label: "shader - baseline", kind: "heat", map: "viridis", planes: [d], lo: -m, hi: m});
+    const top = FXT.quantile(d, 1, Math.abs);
+    const m = Math.max(top, 1e-6);
+    layers.push({id: "baseline-diff", label: "shader - baseline", kind: "heat", map: "viridis", planes: [d], lo: -m, hi: m,
+                 note: top === 0 ? "identical: no pixel differs" : "range: the largest difference"});
   }
   if (T.stderr) {
     const s = await FXT.decodePlane(T.stderr);
@@ -149,7 +151,8 @@ FXT.Viewer = class {
     this.mode = "wipe";
     this.showB = false;  // flip mode: which of A and B is shown
     this.wipe = 0.5;
-    this.fit = Math.max(1, Math.min(3, 960 / this.width));
+    // Fitted to about 960x540 CSS pixels, whatever the image size (a 32x18 gate run included).
+    this.fit = Math.max(1, Math.min(960 / this.width, 540 / this.height));
     this.pixels = {};  // layer id -> canvas at image resolution
     this.canvas = document.getElementById("compare-canvas");
     this.canvas.width = Math.round(this.width * this.fit);
@@ -258,7 +261,7 @@ FXT.Viewer = class {
   setupPanels() {
     const box = document.getElementById("panels");
     this.panels = [];
-    const panelFit = Math.max(1, Math.min(1.5, 480 / this.width));
+    const panelFit = Math.max(1, Math.min(480 / this.width, 270 / this.height));
     for (const layer of this.layers) {
       const figure = FXT.el("figure", {class: "panel", "data-layer": layer.id});
       const canvas = FXT.el("canvas", {width: Math.round(this.width * panelFit), height: Math.round(this.height * panelFit)});

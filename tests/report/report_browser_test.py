@@ -10,6 +10,7 @@ usage: report_browser_test.py FXTRUTH_BINARY SOURCE_DIR"""
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -104,6 +105,21 @@ def main():
     rows[quoted]["setting"] = QUOTED_SETTING
     with open(os.path.join(out, "results.json"), "w") as f:
         json.dump(results, f)
+    # Beside each row's EXRs: PNG previews, and an error-EXR header that names the row.
+    images = os.path.join(out, "images")
+    check(not os.path.exists(os.path.join(out, "report")), "sweep --no-report wrote no report")
+    for k, r in enumerate(rows):
+        if k == quoted:
+            continue  # its setting was rewritten above
+        stem = f"{r['scene_id']}.{r['effect']}" + (f".r{r['radius']:g}" if r["effect"] == "ao" else "") + \
+               f".{re.sub(r'[^A-Za-z0-9._-]', '_', r['setting'])}.{r['row_key'][:8]}"
+        check(all(os.path.exists(os.path.join(images, stem + s)) for s in (".png", ".error.png")), f"{stem}: PNG previews")
+        header = subprocess.run(["iinfo", "-v", os.path.join(images, stem + ".error.exr")], capture_output=True,
+                                text=True, check=True).stdout
+        check(all(f'fxtruth.{k}: "{v}"' in header for k, v in (
+            ("scene", XSS_NAME), ("setting", r["setting"]), ("truth_key", r["gt.key"]), ("row_key", r["row_key"]),
+            ("version.fxtruth", r["version.fxtruth"]), ("version.shaders", r["version.shaders"]))),
+            f"{stem}: the error EXR's header names scene, setting, truth, row and versions")
     run("report", out)
     report = os.path.join(out, "report")
 
@@ -234,10 +250,16 @@ def main():
             check(all(abs(g / 255 - e) < 0.03 for g, e in zip(got, rgb)), f"colormap {name}({t}) = {got} near matplotlib's {rgb}")
     finally:
         driver.quit()
+    # By default a sweep ends with its report (here every row comes from the store).
+    shutil.rmtree(report)
+    run("sweep", spec, "-o", out)
+    check(os.path.exists(os.path.join(report, "index.html")) and os.path.exists(os.path.join(report, "row-0000.html")),
+          "sweep writes the report by default")
     if failures:
         print(f"{len(failures)} checks failed (work folder kept: {work})")
         return 1
     print("all checks passed")
+    shutil.rmtree(work)
     return 0
 
 

@@ -25,12 +25,6 @@ std::optional<double> number(const json& row, const std::string& column) {
   return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
 }
 
-std::string truthLabel(const json& row) {
-  std::string label = cellText(row, "scene_id") + " " + cellText(row, "effect");
-  if (cellText(row, "effect") == "ao") label += " r=" + cellText(row, "radius");
-  return label + " budget " + cellText(row, "gt.budget");
-}
-
 // The fields every point carries.
 json point(const json& row, std::size_t index) {
   json p = {{"i", index},

@@ -3,13 +3,13 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <map>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/timer.h"
 #include "pipeline/baseline.h"
@@ -38,12 +38,6 @@ json encodePicture(const Picture& picture) {
 std::string truthIdentity(const json& row) {
   return cellText(row, "scene_id") + "|" + cellText(row, "effect") + "|" + cellText(row, "radius") + "|" +
          cellText(row, "gt.key");
-}
-
-std::string truthLabel(const json& row) {
-  std::string label = cellText(row, "scene_id") + " " + cellText(row, "effect");
-  if (cellText(row, "effect") == "ao") label += " r=" + cellText(row, "radius");
-  return label + " budget " + cellText(row, "gt.budget");
 }
 
 // The overview table's columns: [column, heading, unit]; intervals are added by the page
@@ -104,9 +98,42 @@ std::uintmax_t folderBytes(const fs::path& folder) {
   return total;
 }
 
+// Puts the finished folder `temp` in `target`'s place. Several runs may share one output folder
+// (each writes an equivalent report): a rename onto an existing folder fails, so the old one is
+// first renamed aside under a name of this call's own, then removed; when another writer gets
+// in between, try again.
+void swapIn(const fs::path& temp, const fs::path& target) {
+  std::error_code error;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    fs::rename(temp, target, error);
+    if (!error) return;
+    const fs::path aside = uniqueTempPath(target);
+    std::error_code moved;
+    fs::rename(target, aside, moved);
+    if (!moved) {
+      std::error_code ignored;
+      fs::remove_all(aside, ignored);
+    }
+  }
+  throw makeError("report: cannot put {} in place of {}: {}", temp.string(), target.string(), error.message());
+}
+
+ReportSummary buildReport(const fs::path& runFolder, const ReportOptions& options);
+
 }  // namespace
 
 ReportSummary writeReport(const fs::path& runFolder, const ReportOptions& options) {
+  try {
+    return buildReport(runFolder, options);
+  } catch (const fs::filesystem_error& e) {
+    // A folder that cannot be made or removed is a problem with the output folder, not a bug.
+    throw makeError("report: {}", e.what());
+  }
+}
+
+namespace {
+
+ReportSummary buildReport(const fs::path& runFolder, const ReportOptions& options) {
   Stopwatch watch;
   const RunFolder run = loadRunFolder(runFolder);
   PictureSources sources;
@@ -123,8 +150,7 @@ ReportSummary writeReport(const fs::path& runFolder, const ReportOptions& option
   }
 
   const fs::path target = runFolder / "report";
-  const fs::path temp = runFolder / fmt::format("report.tmp-{}", ::getpid());
-  fs::remove_all(temp);
+  const fs::path temp = uniqueTempPath(target);
   // A failure part way leaves the previous report, and no half-written folder.
   struct RemoveOnFailure {
     fs::path path;
@@ -261,12 +287,15 @@ ReportSummary writeReport(const fs::path& runFolder, const ReportOptions& option
   writeReportFile(temp / kOverviewData, dataScript(overview));
   writeReportFile(temp / kOverviewPage, overviewPageHtml());
 
-  fs::remove_all(target);
-  fs::rename(temp, target);
+  // Measured before the swap: once in place, another writer may replace it.
+  const std::uintmax_t bytes = folderBytes(temp);
+  swapIn(temp, target);
   guard.done = true;
-  ReportSummary summary{target, rowCount, truths.size(), folderBytes(target), 0.0, rowsWithoutPictures.load()};
+  ReportSummary summary{target, rowCount, truths.size(), bytes, 0.0, rowsWithoutPictures.load()};
   summary.seconds = watch.seconds();
   return summary;
 }
+
+}  // namespace
 
 }  // namespace fxt::report

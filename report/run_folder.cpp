@@ -83,6 +83,12 @@ RowImageNames rowImageNames(const nlohmann::json& row) {
   return names;
 }
 
+std::string truthLabel(const nlohmann::json& row) {
+  std::string label = cellText(row, "scene_id") + " " + cellText(row, "effect");
+  if (cellText(row, "effect") == "ao") label += " r=" + cellText(row, "radius");
+  return label + " budget " + cellText(row, "gt.budget");
+}
+
 std::string rowIdentity(const nlohmann::json& row) {
   std::string id = cellText(row, "scene_id") + "/" + cellText(row, "effect") + "/" + cellText(row, "setting");
   if (cellText(row, "effect") == "ao") id += "/r=" + cellText(row, "radius");

@@ -35,6 +35,9 @@ RowImageNames rowImageNames(const nlohmann::json& row);
 // The gate's identity of a row (pipeline/baseline.h's rowIdentity), from its JSON.
 std::string rowIdentity(const nlohmann::json& row);
 
+// The truth a row is compared with, for people: "<scene id> <effect>[ r=<radius>] budget <n>".
+std::string truthLabel(const nlohmann::json& row);
+
 // A JSON cell as text ("" when absent or null); numbers in their shortest exact form.
 std::string cellText(const nlohmann::json& row, const std::string& column);
 

@@ -3,10 +3,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include <unistd.h>
 
@@ -205,7 +207,40 @@ TEST_F(ReportTest, WritesPagesWhoseDataHoldsThePixelsAndNoMarkupFromTheRun) {
   // Written again, the report is replaced whole; no temporary folder is left.
   (void)writeReport(dir_);
   for (const auto& e : fs::directory_iterator(dir_)) {
-    EXPECT_EQ(e.path().filename().string().find("report.tmp"), std::string::npos);
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+}
+
+TEST_F(ReportTest, WritersOfOneFolderAtOnceAllSucceedAndLeaveOneReport) {
+  json row = aoRow("scene", "dx11", 4, 0.1, 1.0);
+  std::ofstream(dir_ / "results.json") << json({{"run", {{"cache", (dir_ / "cache").string()}}}, {"rows", {row}}}).dump();
+  const RowImageNames names = rowImageNames(row);
+  Image truth(4, 2), candidate(4, 2);
+  truth.addChannel("ao.V", 0.5f);
+  truth.addChannel("ao.stderr", 0.01f);
+  candidate.addChannel("ao.V", 0.625f);
+  fs::create_directories(dir_ / "images");
+  writeExr(truth, dir_ / "images" / names.truth);
+  writeExr(candidate, dir_ / "images" / names.candidate);
+  std::vector<std::thread> writers;
+  std::atomic<int> failed{0};
+  for (int i = 0; i < 4; ++i) {
+    writers.emplace_back([&] {
+      for (int k = 0; k < 3; ++k) {
+        try {
+          (void)writeReport(dir_);
+        } catch (const std::exception& e) {
+          ADD_FAILURE() << e.what();
+          ++failed;
+        }
+      }
+    });
+  }
+  for (auto& w : writers) w.join();
+  EXPECT_EQ(failed.load(), 0);
+  EXPECT_TRUE(fs::exists(dir_ / "report" / "data" / "row-0000.js"));
+  for (const auto& e : fs::recursive_directory_iterator(dir_)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   }
 }
 

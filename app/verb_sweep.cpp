@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 
+#include "app/report_line.h"
 #include "app/resolution_option.h"
 #include "app/verbs.h"
 #include "core/error.h"
@@ -27,6 +28,7 @@ struct SweepArgs {
   bool noImages = false;
   std::string shard;  // "I/N"
   bool assemble = false;
+  bool noReport = false;
   std::vector<std::string> filter;
 };
 
@@ -126,6 +128,8 @@ int runSweepVerb(const SweepArgs& a, const GlobalOptions& global) {
     }
     return 0;
   }
+  std::optional<report::ReportSummary> written;
+  if (!a.noReport) written = report::writeReport(options.output, {{}, options.cache});
   if (global.quiet) return 0;
   fmt::print("{}", formatSummaryTable(outcome.rows));
   fmt::print("\n{} rows ({} computed, {} reused); ground truth {} computed, {} from the cache; "
@@ -136,6 +140,7 @@ int runSweepVerb(const SweepArgs& a, const GlobalOptions& global) {
   fmt::print("-> {}/: results.csv (wide), results_long.csv (tidy), results_ao.csv, "
              "results_motion_blur.csv, results.json, run.json, pareto.csv, summary.md\n",
              options.output.string());
+  if (written) printReportWritten(*written);
   return 0;
 }
 
@@ -151,6 +156,7 @@ void addOptions(CLI::App* cmd, SweepArgs& a) {
   cmd->add_flag("--assemble", a.assemble,
                 "Write the tables from the rows in the store, computing nothing; fails (exit 2) naming "
                 "what is missing");
+  cmd->add_flag("--no-report", a.noReport, "Skip the HTML report (OUTPUT/report/index.html; `fxtruth report` writes it later)");
   cmd->add_option("--filter", a.filter,
                   "Only rows matching KEY=GLOB (KEY: scene, effect, setting; repeatable: one key's "
                   "globs OR, different keys AND)");

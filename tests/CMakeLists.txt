@@ -80,3 +80,9 @@ fxtruth_test(hardening_tests
   LIBS fxtruth::groundtruth fxtruth::scenes nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(hardening_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
 add_dependencies(hardening_tests fxtruth)
+
+# stability (issue 15): closed-form precision of the production formats, the stress scene
+# families, the stability columns, the breaking-point summary and the gate's non-finite rule.
+fxtruth_test(stability_tests
+  SOURCES effects/format_precision_test.cpp
+  LIBS fxtruth::effects GTest::gmock)

@@ -21,6 +21,9 @@ add_library(fxtruth_pipeline
   baseline.cpp
   gate.cpp
   gate_reports.cpp
+  stress_axes.cpp
+  stability_columns.cpp
+  stability_summary.cpp
 )
 add_library(fxtruth::pipeline ALIAS fxtruth_pipeline)
 target_link_libraries(fxtruth_pipeline

@@ -16,6 +16,7 @@
 #include "groundtruth/gbuffer.h"
 #include "metrics/ao_decomposition.h"
 #include "pipeline/row_columns.h"
+#include "pipeline/stability_columns.h"
 
 namespace fxt {
 
@@ -127,6 +128,8 @@ ComputedRow computeAoRow(SweepSession& session, const SweepPlan& plan, const Row
   row.set("gt.budget", static_cast<std::int64_t>(truth.job.budget));
   addAoTruthSettingColumns(row, truth.job.settings);
   addTruthImageColumns(row, truth.truth, aochannel::kStderr, aochannel::kSamples);
+  addAoStabilityColumns(row, inputs, settings, timed.run);
+  addTruthHealthColumns(row, truth.truth, {aochannel::kVisibility}, {aochannel::kStderr}, aochannel::kSamples);
   session.versions.addTo(row);
   writeImages(session, plan, job, candidate, result);
   session.outputs.store(job.key, candidate);
@@ -165,6 +168,10 @@ ComputedRow computeMotionBlurRow(SweepSession& session, const SweepPlan& plan, c
   row.set("gt.budget", static_cast<std::int64_t>(truthJob.budget));
   addMbTruthSettingColumns(row, truthJob.settings, scene.shutter.exposure);
   addTruthImageColumns(row, truth.blurred, mbchannel::kStderr, mbchannel::kSamples);
+  addMotionBlurStabilityColumns(row, inputs, timed.run);
+  addTruthHealthColumns(row, truth.blurred, {mbchannel::kColor[0], mbchannel::kColor[1], mbchannel::kColor[2]},
+                        {mbchannel::kStderrChannel[0], mbchannel::kStderrChannel[1], mbchannel::kStderrChannel[2]},
+                        mbchannel::kSamples);
   session.versions.addTo(row);
   writeImages(session, plan, job, candidate, result);
   session.outputs.store(job.key, candidate);

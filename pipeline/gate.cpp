@@ -11,6 +11,7 @@
 #include "core/image_io.h"
 #include "metrics/comparison.h"
 #include "pipeline/row_columns.h"
+#include "pipeline/stability_columns.h"
 
 namespace fxt {
 
@@ -180,9 +181,21 @@ void GateJudge::operator()(const RowContext& ctx) {
   v.id = rowIdentity(ctx.row);
   v.row = ctx.row;
   candidate_.add(ctx.row, ctx.candidate);
+  // Output outside the effect's range fails whatever the tolerances and the baseline
+  // (docs/gate.md; non-finite output never gets this far: the run refuses it, exit 2).
+  const std::int64_t outside = outOfRangeCount(ctx.row);
+  if (outside > 0) {
+    GateCheck c;
+    c.kind = "range", c.mask = "all", c.metric = "out_of_range";
+    c.candidate = c.growth = static_cast<double>(outside);
+    c.level = Limit::Level::Fail;
+    v.checks.push_back(c);
+    v.notes.push_back(fmt::format("{} output pixels outside the effect's range: always a failure", outside));
+  }
   const auto it = baseline_.entries.find(v.id);
   if (it == baseline_.entries.end()) {
-    v.status = GateStatus::New;
+    v.status = outside > 0 ? GateStatus::Fail : GateStatus::New;
+    if (outside > 0) v.severity = 1e9;
     v.notes.push_back("no baseline row: approve it to gate it");
     verdict_.rows.push_back(std::move(v));
     return;

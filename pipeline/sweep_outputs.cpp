@@ -10,6 +10,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "pipeline/stability_summary.h"
 
 namespace fxt {
 
@@ -207,6 +208,7 @@ void writeSweepOutputs(const RunRecord& record, const SweepOutcome& outcome) {
   writeTextAtomically(out / "run.json", run.dump(2) + "\n");
   outcome.pareto.writeCsv(out / "pareto.csv");
   writeTextAtomically(out / "summary.md", summaryMarkdown(record, outcome));
+  writeStabilityOutputs(outcome.rows, record.spec ? record.spec->stability : StabilityLimits{}, out);
 }
 
 std::string formatSummaryTable(const ResultTable& rows) { return formatSummaryTableImpl(rows); }

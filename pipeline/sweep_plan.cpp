@@ -15,6 +15,7 @@
 #include "pipeline/row_keys.h"
 #include "scenes/scene_hash.h"
 #include "scenes/scene_library.h"
+#include "scenes/stress_scene.h"
 
 namespace fxt {
 
@@ -47,8 +48,13 @@ void assignIds(std::vector<PlannedScene>& scenes) {
 PlannedScene planScene(const std::string& source, const SweepSpec& spec, const SceneLoadOptions& options) {
   PlannedScene p;
   p.source = source;
-  p.scene = loadScene(source, options);
-  if (spec.resolution) p.scene.resolution = *spec.resolution;
+  if (isStressSceneName(source)) {
+    // Built at the spec's resolution (unless its name gives one): its speeds are in pixels.
+    p.scene = stressScene(source, spec.resolution);
+  } else {
+    p.scene = loadScene(source, options);
+    if (spec.resolution) p.scene.resolution = *spec.resolution;
+  }
   // Every motion-blur budget shares the exposure (sweep_spec.cpp): the first one's shutter.
   p.scene = withMbShutter(std::move(p.scene), spec.mbTruths.front());
   p.ao = p.scene.effects.ambientOcclusion && !spec.ao.empty();

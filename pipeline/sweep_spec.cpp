@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "scenes/json_fields.h"
+#include "pipeline/stress_axes.h"
 #include "scenes/scene_library.h"
 
 namespace fxt {
@@ -96,8 +97,18 @@ SweepSpec parseSweepSpec(const std::string& text, const fs::path& file) {
     for (const auto& s : builtinScenes()) spec.scenes.push_back(s.name);
   } else if (scenes->is_array() && !scenes->empty()) {
     for (std::size_t i = 0; i < scenes->size(); ++i) {
-      if (!(*scenes)[i].is_string()) throw makeError("{}[{}]: expected a scene name or path", top.at("scenes"), i);
-      spec.scenes.push_back((*scenes)[i].get<std::string>());
+      const json& entry = (*scenes)[i];
+      if (entry.is_object()) {
+        // A stress family with parameter axes: every combination is a scene (docs/stability.md).
+        for (std::string& name : expandStressScenes(entry, fmt::format("{}[{}]", top.at("scenes"), i))) {
+          spec.scenes.push_back(std::move(name));
+        }
+        continue;
+      }
+      if (!entry.is_string()) {
+        throw makeError("{}[{}]: expected a scene name or path, or a stress family object", top.at("scenes"), i);
+      }
+      spec.scenes.push_back(entry.get<std::string>());
     }
   } else {
     throw makeError("{}: expected \"builtin\" or a non-empty list of scenes", top.at("scenes"));
@@ -132,6 +143,16 @@ SweepSpec parseSweepSpec(const std::string& text, const fs::path& file) {
   if (spec.timingRepeats < 1 || spec.timingRepeats > 100) {
     throw makeError("{}: {} must be in [1, 100] (timed runs per row after a warm-up)",
                     top.at("timing_repeats"), spec.timingRepeats);
+  }
+  if (const json* stability = top.value("stability")) {
+    JsonFields st(*stability, top.at("stability"));
+    spec.stability.errorMetric = st.string("error_metric", spec.stability.errorMetric);
+    spec.stability.errorGrowth = st.number("error_growth", spec.stability.errorGrowth);
+    spec.stability.fpMax = st.number("fp_max", spec.stability.fpMax);
+    st.rejectUnknown();
+    if (!(spec.stability.errorGrowth >= 0.0) || !(spec.stability.fpMax >= 0.0)) {
+      throw makeError("{}: error_growth and fp_max must be >= 0", top.at("stability"));
+    }
   }
   spec.source = doc;
   if (spec.ao.empty() && spec.motionBlur.empty()) {

@@ -14,6 +14,7 @@
 #include "groundtruth/ao_settings.h"
 #include "groundtruth/mb_settings.h"
 #include "pipeline/setting_grid.h"
+#include "pipeline/stability_summary.h"
 
 namespace fxt {
 
@@ -30,6 +31,7 @@ struct SweepSpec {
   std::vector<EffectSetting> ao;          // AO shader settings, expanded
   std::vector<EffectSetting> motionBlur;  // motion-blur shader settings, expanded
   int timingRepeats = 3;                  // timed shader runs per row after a warm-up, [1, 100]
+  StabilityLimits stability;              // the breaking points' limits (docs/stability.md)
   nlohmann::json source;                  // the spec as written (run.json records it)
 };
 

@@ -12,6 +12,7 @@ add_library(fxtruth_scenes
   scene_hash.cpp
   asset_path.cpp
   scene_limits.cpp
+  stress_scene.cpp
 )
 add_library(fxtruth::scenes ALIAS fxtruth_scenes)
 target_link_libraries(fxtruth_scenes

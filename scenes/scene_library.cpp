@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "scenes/gltf_loader.h"
 #include "scenes/manifest_loader.h"
+#include "scenes/stress_scene.h"
 
 namespace fxt {
 
@@ -51,12 +52,13 @@ Scene loadScene(const std::string& nameOrPath, const SceneLoadOptions& options) 
   const std::string ext = lower(fs::path(nameOrPath).extension().string());
   if (ext == ".gltf" || ext == ".glb") return loadGltfScene(nameOrPath, options);
   if (ext == ".json") return loadManifest(nameOrPath, options);
+  if (isStressSceneName(nameOrPath)) return stressScene(nameOrPath);
   for (const auto& s : builtinScenes()) {
     if (s.name == nameOrPath) return loadManifest(s.manifest, options);
   }
   std::string names;
   for (const auto& s : builtinScenes()) names += (names.empty() ? "" : ", ") + s.name;
-  throw makeError("'{}' is not a built-in scene ({}) nor a .scene.json, .gltf or .glb file",
+  throw makeError("'{}' is not a built-in scene ({}), a stress scene (stress-<family>...) nor a .scene.json, .gltf or .glb file",
                   nameOrPath, names);
 }
 

@@ -84,5 +84,5 @@ add_dependencies(hardening_tests fxtruth)
 # stability (issue 15): closed-form precision of the production formats, the stress scene
 # families, the stability columns, the breaking-point summary and the gate's non-finite rule.
 fxtruth_test(stability_tests
-  SOURCES effects/format_precision_test.cpp
-  LIBS fxtruth::effects GTest::gmock)
+  SOURCES effects/format_precision_test.cpp scenes/stress_scene_test.cpp pipeline/stability_summary_test.cpp
+  LIBS fxtruth::pipeline GTest::gmock)

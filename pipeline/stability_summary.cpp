@@ -1,0 +1,171 @@
+#include "pipeline/stability_summary.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "scenes/stress_scene.h"
+
+namespace fxt {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The production formats of a row, as one word: "d24-reversed+oct8", "unorm8", "linear".
+std::string formatOf(const ResultRow& row) {
+  if (row.text("effect") == "motion_blur") return row.text("velocity_encoding");
+  std::string f = row.text("depth_format");
+  if (row.text("reversed_z") == "true") f += "-reversed";
+  if (row.text("normal_encoding") == "oct8") f += "+oct8";
+  return f;
+}
+
+struct StressRow {
+  const ResultRow* row;
+  StressPoint point;
+};
+
+double numberOr(const ResultRow& row, const std::string& column, double fallback) {
+  const auto v = row.number(column);
+  return v ? *v : fallback;
+}
+
+}  // namespace
+
+std::vector<StabilityCurve> stabilityCurves(const ResultTable& rows, const StabilityLimits& limits) {
+  // Rows of one effect, setting and family, whose parameters may vary.
+  std::map<std::string, std::vector<StressRow>> groups;
+  for (const ResultRow& row : rows.rows()) {
+    const std::string scene = row.text("scene");
+    if (!isStressSceneName(scene)) continue;
+    StressPoint point = parseStressName(scene);
+    // One truth budget and AO radius per group: another budget or radius is another truth.
+    groups[fmt::format("{}\n{}\n{}\n{}\n{}\n{}", row.text("effect"), row.text("setting"), formatOf(row),
+                       row.text("radius"), row.text("gt.budget"), point.family)]
+        .push_back({&row, std::move(point)});
+  }
+  std::vector<StabilityCurve> curves;
+  for (const auto& [key, members] : groups) {
+    std::set<std::string> given;
+    for (const auto& m : members) {
+      for (const auto& [p, v] : m.point.values) given.insert(p);
+    }
+    const StressFamily& family = stressFamily(members.front().point.family);
+    for (const std::string& axis : given) {
+      std::set<double> distinct;
+      for (const auto& m : members) distinct.insert(m.point.value(axis));
+      if (distinct.size() < 2) continue;  // a fixed parameter, not an axis
+      bool smallerHarder = false;
+      for (const auto& p : family.parameters) {
+        if (p.name == axis) smallerHarder = p.harderWhenSmaller;
+      }
+      // One curve per combination of the other parameters.
+      std::map<std::string, std::vector<const StressRow*>> byFixed;
+      for (const auto& m : members) {
+        std::string fixed;
+        for (const std::string& p : given) {
+          if (p != axis) fixed += (fixed.empty() ? "" : " ") + p + "=" + fmt::format("{}", m.point.value(p));
+        }
+        byFixed[fixed].push_back(&m);
+      }
+      for (auto& [fixed, curveRows] : byFixed) {
+        if (curveRows.size() < 2) continue;
+        std::sort(curveRows.begin(), curveRows.end(), [&](const StressRow* a, const StressRow* b) {
+          const double va = a->point.value(axis), vb = b->point.value(axis);
+          return smallerHarder ? va > vb : va < vb;
+        });
+        StabilityCurve c;
+        const ResultRow& first = *curveRows.front()->row;
+        c.effect = first.text("effect"), c.tier = first.text("tier"), c.setting = first.text("setting");
+        c.format = formatOf(first), c.family = family.name, c.axis = axis, c.fixed = fixed;
+        const double easiest = numberOr(first, limits.errorMetric, std::nan(""));
+        for (const StressRow* r : curveRows) {
+          StabilityPoint p;
+          p.value = r->point.value(axis);
+          p.error = numberOr(*r->row, limits.errorMetric, std::nan(""));
+          p.errorGrowth = p.error - easiest;
+          p.fpMax = numberOr(*r->row, "fp.max", std::nan(""));
+          p.fpRms = numberOr(*r->row, "fp.rms", std::nan(""));
+          p.outOfRange = numberOr(*r->row, "output.out_of_range", 0.0);
+          p.truthNonFinite = numberOr(*r->row, "gt.nonfinite", 0.0);
+          std::vector<std::string> why;
+          if (p.outOfRange > 0) why.push_back(fmt::format("{} px out of range", p.outOfRange));
+          if (p.truthNonFinite > 0) why.push_back(fmt::format("truth non-finite at {} px", p.truthNonFinite));
+          if (!std::isfinite(p.error)) why.push_back(limits.errorMetric + " not finite");
+          if (p.errorGrowth > limits.errorGrowth) {
+            why.push_back(fmt::format("{} +{:.3g} > {:.3g}", limits.errorMetric, p.errorGrowth, limits.errorGrowth));
+          }
+          if (!(p.fpMax <= limits.fpMax)) why.push_back(fmt::format("fp.max {:.3g} > {:.3g}", p.fpMax, limits.fpMax));
+          for (const auto& w : why) p.reason += (p.reason.empty() ? "" : "; ") + w;
+          if (!p.reason.empty() && c.breaksAt < 0) c.breaksAt = static_cast<int>(c.points.size());
+          c.points.push_back(std::move(p));
+        }
+        curves.push_back(std::move(c));
+      }
+    }
+  }
+  std::stable_sort(curves.begin(), curves.end(), [](const StabilityCurve& a, const StabilityCurve& b) {
+    return std::tie(a.effect, a.family, a.axis, a.fixed, a.tier, a.format) <
+           std::tie(b.effect, b.family, b.axis, b.fixed, b.tier, b.format);
+  });
+  return curves;
+}
+
+std::string stabilityMarkdown(const std::vector<StabilityCurve>& curves, const StabilityLimits& limits) {
+  std::string md = fmt::format(
+      "Breaking points: along each axis from its easiest value to its hardest, the first value at which {} "
+      "grew by more than {} over the easiest, fp.max (|GPU - double twin|) passed {}, or the output left its "
+      "range or the truth was not finite.\n\n",
+      limits.errorMetric, limits.errorGrowth, limits.fpMax);
+  md += "| effect | tier | format | family | axis | other parameters | curve (easy to hard) | breaks at | why | error there | fp.max there |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& c : curves) {
+    const auto& front = c.points.front();
+    const auto& back = c.points.back();
+    const std::string curve = fmt::format("{} .. {}", front.value, back.value);
+    if (c.breaksAt < 0) {
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | holds | | {:.3g} | {:.3g} |\n", c.effect, c.tier, c.format,
+                        c.family, c.axis, c.fixed, curve, back.error, back.fpMax);
+    } else {
+      const auto& p = c.points[static_cast<std::size_t>(c.breaksAt)];
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3g} | {:.3g} |\n", c.effect, c.tier, c.format,
+                        c.family, c.axis, c.fixed, curve, p.value, p.reason, p.error, p.fpMax);
+    }
+  }
+  return md;
+}
+
+void writeStabilityOutputs(const ResultTable& rows, const StabilityLimits& limits, const fs::path& folder) {
+  const std::vector<StabilityCurve> curves = stabilityCurves(rows, limits);
+  const fs::path csv = folder / "stability.csv", md = folder / "stability_summary.md";
+  if (curves.empty()) {
+    std::error_code ec;
+    fs::remove(csv, ec);
+    fs::remove(md, ec);
+    return;
+  }
+  ResultTable table;
+  for (const auto& c : curves) {
+    for (std::size_t i = 0; i < c.points.size(); ++i) {
+      const auto& p = c.points[i];
+      ResultRow r;
+      r.set("effect", c.effect).set("tier", c.tier).set("setting", c.setting).set("format", c.format);
+      r.set("family", c.family).set("axis", c.axis).set("fixed", c.fixed).set("value", p.value);
+      r.set("step", static_cast<std::int64_t>(i));
+      r.set("error_metric", limits.errorMetric).set("error", p.error).set("error_growth", p.errorGrowth);
+      r.set("fp.max", p.fpMax).set("fp.rms", p.fpRms);
+      r.set("output.out_of_range", p.outOfRange).set("gt.nonfinite", p.truthNonFinite);
+      r.set("past_limit", !p.reason.empty()).set("reason", p.reason);
+      r.set("breaking_point", c.breaksAt == static_cast<int>(i));
+      table.add(std::move(r));
+    }
+  }
+  table.writeCsv(csv);
+  writeTextAtomically(md, "# Stability: breaking points\n\n" + stabilityMarkdown(curves, limits));
+}
+
+}  // namespace fxt

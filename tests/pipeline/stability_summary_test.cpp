@@ -1,0 +1,127 @@
+// The breaking-point summary on rows made by hand: curves walk from easy to hard in each
+// parameter's own direction, other parameters split curves, the first point past a limit is
+// the breaking point (error growth, float-vs-double deviation, out-of-range output, a
+// non-finite truth), and the files appear only for sweeps with stress scenes.
+#include "pipeline/stability_summary.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "pipeline/stability_columns.h"
+#include "support/temp_dir.h"
+
+namespace fxt {
+namespace {
+
+using ::testing::HasSubstr;
+
+ResultRow row(const std::string& scene, double rmse, double fp, const std::string& depthFormat = "d24",
+              double outOfRange = 0.0) {
+  ResultRow r;
+  r.set("scene", scene).set("effect", std::string("ao")).set("tier", std::string("dx11"));
+  r.set("setting", "dx11 depth_format=" + depthFormat).set("depth_format", depthFormat).set("reversed_z", false);
+  r.set("normal_encoding", std::string("float")).set("radius", 0.25).set("gt.budget", std::int64_t{0});
+  r.set("all.rmse", rmse).set("fp.max", fp).set("fp.rms", fp / 2);
+  r.set("output.out_of_range", static_cast<std::int64_t>(outOfRange)).set("gt.nonfinite", std::int64_t{0});
+  return r;
+}
+
+TEST(StabilitySummary, TheFirstPointPastALimitIsTheBreakingPoint) {
+  ResultTable t;
+  // distance_m: larger is harder. Error grows by 0.06 at 1e4 (past 0.05), fp passes at 1e5.
+  t.add(row("stress-slab.distance_m=100000", 0.20, 5e-3));
+  t.add(row("stress-slab.distance_m=1", 0.10, 1e-6));
+  t.add(row("stress-slab.distance_m=10000", 0.16, 1e-5));
+  t.add(row("stress-slab.distance_m=1000", 0.12, 1e-6));
+  t.add(row("cornell-box", 0.9, 1.0));  // not a stress scene: left out
+  const auto curves = stabilityCurves(t, StabilityLimits{});
+  ASSERT_EQ(curves.size(), 1u);
+  const auto& c = curves.front();
+  EXPECT_EQ(c.family, "slab");
+  EXPECT_EQ(c.axis, "distance_m");
+  EXPECT_EQ(c.format, "d24");
+  ASSERT_EQ(c.points.size(), 4u);
+  EXPECT_EQ(c.points[0].value, 1.0);
+  EXPECT_EQ(c.points[3].value, 1e5);
+  EXPECT_EQ(c.breaksAt, 2);
+  EXPECT_THAT(c.points[2].reason, HasSubstr("all.rmse +0.06 > 0.05"));
+  EXPECT_THAT(c.points[3].reason, HasSubstr("fp.max 0.005 > 0.001"));
+  // A looser error limit moves it to the float-vs-double one.
+  StabilityLimits loose;
+  loose.errorGrowth = 0.5;
+  EXPECT_EQ(stabilityCurves(t, loose).front().breaksAt, 3);
+  loose.fpMax = 1.0;
+  EXPECT_EQ(stabilityCurves(t, loose).front().breaksAt, -1);
+  EXPECT_THAT(stabilityMarkdown(stabilityCurves(t, loose), loose), HasSubstr("| holds |"));
+}
+
+TEST(StabilitySummary, SmallerIsHarderForGapsAndOtherParametersSplitCurves) {
+  ResultTable t;
+  for (double distance : {1.0, 1000.0}) {
+    for (double gap : {0.001, 0.01, 0.1}) {
+      const std::string scene = fmt::format("stress-slab.distance_m={}.gap_m={}", distance, gap);
+      // Out of range output at the smallest gap, 1 km out only.
+      t.add(row(scene, 0.1, 1e-6, "d32f", distance > 1.0 && gap < 0.005 ? 3.0 : 0.0));
+    }
+  }
+  const auto curves = stabilityCurves(t, StabilityLimits{});
+  // Two gap curves (one per distance) and three distance curves (one per gap).
+  ASSERT_EQ(curves.size(), 5u);
+  int gapCurves = 0;
+  for (const auto& c : curves) {
+    if (c.axis != "gap_m") continue;
+    ++gapCurves;
+    EXPECT_EQ(c.points.front().value, 0.1);  // the widest gap is the easiest
+    EXPECT_EQ(c.points.back().value, 0.001);
+    if (c.fixed == "distance_m=1000") {
+      EXPECT_EQ(c.breaksAt, 2);
+      EXPECT_THAT(c.points[2].reason, HasSubstr("3 px out of range"));
+    } else {
+      EXPECT_EQ(c.fixed, "distance_m=1");
+      EXPECT_EQ(c.breaksAt, -1);
+    }
+  }
+  EXPECT_EQ(gapCurves, 2);
+}
+
+TEST(StabilitySummary, FormatsAndTiersAreCurvesOfTheirOwn) {
+  ResultTable t;
+  for (const char* format : {"d24", "d32f"}) {
+    for (double ratio : {1e2, 1e7}) t.add(row(fmt::format("stress-slab.near_far_ratio={}", ratio), 0.1, 1e-6, format));
+  }
+  const auto curves = stabilityCurves(t, StabilityLimits{});
+  ASSERT_EQ(curves.size(), 2u);
+  EXPECT_EQ(curves[0].format, "d24");
+  EXPECT_EQ(curves[1].format, "d32f");
+}
+
+TEST(StabilitySummary, FilesOnlyForStressSweeps) {
+  testing::TempDir dir;
+  ResultTable t;
+  t.add(row("stress-grazing.angle_deg=0", 0.1, 1e-6));
+  t.add(row("stress-grazing.angle_deg=89", 0.3, 1e-6));
+  writeStabilityOutputs(t, StabilityLimits{}, dir.path());
+  std::ifstream csv(dir.path() / "stability.csv"), md(dir.path() / "stability_summary.md");
+  std::stringstream csvText, mdText;
+  csvText << csv.rdbuf();
+  mdText << md.rdbuf();
+  EXPECT_THAT(csvText.str(), HasSubstr("breaking_point"));
+  EXPECT_THAT(csvText.str(), HasSubstr("angle_deg"));
+  EXPECT_THAT(mdText.str(), HasSubstr("| ao | dx11 | d24 | grazing | angle_deg |  | 0 .. 89 | 89 |"));
+  ResultTable none;
+  none.add(row("cornell-box", 0.1, 1e-6));
+  writeStabilityOutputs(none, StabilityLimits{}, dir.path());
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "stability.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "stability_summary.md"));
+}
+
+TEST(StabilityColumns, OutOfRangeCountReadsTheRow) {
+  EXPECT_EQ(outOfRangeCount(row("stress-slab", 0.1, 0.0, "d24", 7.0)), 7);
+  EXPECT_EQ(outOfRangeCount(ResultRow{}), 0);  // rows stored before the column: none counted
+}
+
+}  // namespace
+}  // namespace fxt

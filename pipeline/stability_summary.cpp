@@ -49,35 +49,56 @@ std::vector<StabilityCurve> stabilityCurves(const ResultTable& rows, const Stabi
         .push_back({&row, std::move(point)});
   }
   std::vector<StabilityCurve> curves;
-  for (const auto& [key, members] : groups) {
-    std::set<std::string> given;
-    for (const auto& m : members) {
-      for (const auto& [p, v] : m.point.values) given.insert(p);
-    }
+  for (auto& [key, members] : groups) {
     const StressFamily& family = stressFamily(members.front().point.family);
-    for (const std::string& axis : given) {
-      std::set<double> distinct;
-      for (const auto& m : members) distinct.insert(m.point.value(axis));
-      if (distinct.size() < 2) continue;  // a fixed parameter, not an axis
+    // Every parameter is a coordinate (those a name leaves out at their fallback, the image
+    // size as rendered), so that scenes from different spec entries meet on shared curves.
+    for (auto& m : members) {
+      for (const auto& p : family.parameters) m.point.values.try_emplace(p.name, m.point.value(p.name));
+      m.point.values["width_px"] = numberOr(*m.row, "width", m.point.values["width_px"]);
+      m.point.values["height_px"] = numberOr(*m.row, "height", m.point.values["height_px"]);
+    }
+    std::vector<std::string> axes;
+    std::map<std::string, double> usual;  // the fallback where a row has it, else the commonest value
+    for (const auto& p : family.parameters) {
+      std::map<double, int> counts;
+      for (const auto& m : members) ++counts[m.point.values.at(p.name)];
+      if (counts.size() < 2) continue;  // a parameter that never varies is no axis
+      axes.push_back(p.name);
+      usual[p.name] = counts.count(p.fallback)
+                          ? p.fallback
+                          : std::max_element(counts.begin(), counts.end(), [](const auto& a, const auto& b) {
+                              return a.second < b.second;
+                            })->first;
+    }
+    for (const std::string& axis : axes) {
       bool smallerHarder = false;
       for (const auto& p : family.parameters) {
         if (p.name == axis) smallerHarder = p.harderWhenSmaller;
       }
-      // One curve per combination of the other parameters.
+      // One curve per combination of the other axes' values; it names those not at their usual.
       std::map<std::string, std::vector<const StressRow*>> byFixed;
       for (const auto& m : members) {
         std::string fixed;
-        for (const std::string& p : given) {
-          if (p != axis) fixed += (fixed.empty() ? "" : " ") + p + "=" + fmt::format("{}", m.point.value(p));
+        for (const std::string& p : axes) {
+          const double v = m.point.values.at(p);
+          if (p != axis && v != usual.at(p)) fixed += (fixed.empty() ? "" : " ") + p + "=" + fmt::format("{}", v);
         }
         byFixed[fixed].push_back(&m);
       }
       for (auto& [fixed, curveRows] : byFixed) {
         if (curveRows.size() < 2) continue;
-        std::sort(curveRows.begin(), curveRows.end(), [&](const StressRow* a, const StressRow* b) {
-          const double va = a->point.value(axis), vb = b->point.value(axis);
+        std::stable_sort(curveRows.begin(), curveRows.end(), [&](const StressRow* a, const StressRow* b) {
+          const double va = a->point.values.at(axis), vb = b->point.values.at(axis);
           return smallerHarder ? va > vb : va < vb;
         });
+        // Two names for one point (a value given that equals the fallback): the first one.
+        curveRows.erase(std::unique(curveRows.begin(), curveRows.end(),
+                                    [&](const StressRow* a, const StressRow* b) {
+                                      return a->point.values.at(axis) == b->point.values.at(axis);
+                                    }),
+                        curveRows.end());
+        if (curveRows.size() < 2) continue;
         StabilityCurve c;
         const ResultRow& first = *curveRows.front()->row;
         c.effect = first.text("effect"), c.tier = first.text("tier"), c.setting = first.text("setting");
@@ -85,7 +106,7 @@ std::vector<StabilityCurve> stabilityCurves(const ResultTable& rows, const Stabi
         const double easiest = numberOr(first, limits.errorMetric, std::nan(""));
         for (const StressRow* r : curveRows) {
           StabilityPoint p;
-          p.value = r->point.value(axis);
+          p.value = r->point.values.at(axis);
           p.error = numberOr(*r->row, limits.errorMetric, std::nan(""));
           p.errorGrowth = p.error - easiest;
           p.fpMax = numberOr(*r->row, "fp.max", std::nan(""));

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <glm/geometric.hpp>
 
 #include "core/error.h"
 #include "scenes/manifest_loader.h"
@@ -39,18 +40,30 @@ std::vector<StressParameter> withShared(std::vector<StressParameter> own) {
   return own;
 }
 
+// How far the camera stands from what it looks at, its field of view narrowed to keep the
+// framing: the content's depth grows while its image stays, so depth formats lose what
+// z^2 / near costs them (docs/stability.md). At 400 the slab's field of view is down to the
+// manifest's least, 0.1 degrees.
+StressParameter viewParameter(double fallback) {
+  return {"view_m", 0.25, 400.0, fallback, false,
+          "camera to the point it looks at, the field of view narrowed to keep the framing"};
+}
+
 std::vector<StressFamily> makeFamilies() {
   std::vector<StressFamily> f;
   f.push_back({"coplanar", "a decal quad offset_m above a floor (0: coplanar faces) beside a box",
-               withShared({{"offset_m", 0.0, 1.0, 0.0, false, "height of the decal over the floor", true}}),
+               withShared({{"offset_m", 0.0, 1.0, 0.0, false, "height of the decal over the floor", true},
+                           viewParameter(2.0)}),
                true, false});
   f.push_back({"grazing", "a tilted plane with a box on it, seen at angle_deg from its normal",
                withShared({{"angle_deg", 0.0, 89.99, 60.0, false,
-                            "angle between the view direction and the plane's normal (89.99: edge-on)"}}),
+                            "angle between the view direction and the plane's normal (89.99: edge-on)"},
+                           viewParameter(3.0)}),
                true, false});
   f.push_back({"slab", "two thin slabs stacked on a floor: thickness_m each, gap_m apart",
                withShared({{"gap_m", 0.0, 10.0, 0.01, false, "gap between the slabs (0: touching faces)", true},
-                           {"thickness_m", 1e-4, 1.0, 0.01, false, "thickness of each slab", true}}),
+                           {"thickness_m", 1e-4, 1.0, 0.01, false, "thickness of each slab", true},
+                           viewParameter(1.0)}),
                true, false});
   f.push_back({"velocity", "a box sliding across a checkered wall at speed_px",
                withShared({{"speed_px", 0.0, 1e7, 8.0, false,
@@ -175,13 +188,26 @@ std::string stressManifest(const StressPoint& point) {
   m["effects"] = effects;
   const double farPlane = kNear * point.value("near_far_ratio");
   json camera = {{"fov_y_deg", kFovY}, {"near", kNear}, {"far", farPlane}};
+  // The camera at `position` looking at `lookAt` (rig coordinates), moved along that line to
+  // view_m where the family has it, the field of view narrowed alike.
+  const auto aim = [&](dvec3 position, dvec3 lookAt) {
+    const dvec3 offset = position - lookAt;
+    const double base = glm::length(offset);
+    double view = base;
+    for (const auto& p : family.parameters) {
+      if (p.name == "view_m") view = point.value("view_m");
+    }
+    const dvec3 eye = lookAt + offset * (view / base);
+    camera["position"] = at(eye.x, eye.y, eye.z);
+    camera["look_at"] = at(lookAt.x, lookAt.y, lookAt.z);
+    camera["fov_y_deg"] = 2.0 * std::atan(std::tan(0.5 * kFovY * M_PI / 180.0) * base / view) * 180.0 / M_PI;
+  };
   json objects = json::array();
   const json checkerFloor = {{"base_color", vec(0.7, 0.7, 0.7)}, {"checker", {{"squares", 16}, {"color", vec(0.35, 0.35, 0.35)}}}};
 
   if (family.name == "slab") {
     const double t = point.value("thickness_m"), g = point.value("gap_m");
-    camera["position"] = at(0.0, 0.6, 1.2);
-    camera["look_at"] = at(0.0, 0.05, 0.0);
+    aim({0.0, 0.65, 0.8}, {0.0, 0.05, 0.0});  // 1 m away
     objects.push_back({{"name", "floor"}, {"shape", "plane"}, {"size", {4, 4}}, {"transform", {{"translation", at(0, 0, 0)}}},
                        {"material", checkerFloor}});
     objects.push_back({{"name", "lower-slab"}, {"shape", "box"}, {"size", vec(1.0, t, 0.6)},
@@ -189,8 +215,7 @@ std::string stressManifest(const StressPoint& point) {
     objects.push_back({{"name", "upper-slab"}, {"shape", "box"}, {"size", vec(0.8, t, 0.4)},
                        {"transform", {{"translation", at(0, 1.5 * t + g, 0)}}}, {"material", {{"base_color", vec(0.9, 0.9, 0.2)}}}});
   } else if (family.name == "coplanar") {
-    camera["position"] = at(0.0, 1.0, 1.5);
-    camera["look_at"] = at(0.0, 0.0, 0.0);
+    aim({0.0, 1.2, 1.6}, {0.0, 0.0, 0.0});  // 2 m away
     objects.push_back({{"name", "floor"}, {"shape", "plane"}, {"size", {4, 4}}, {"transform", {{"translation", at(0, 0, 0)}}},
                        {"material", checkerFloor}});
     objects.push_back({{"name", "decal"}, {"shape", "quad"}, {"size", {1.0, 1.0}},
@@ -202,8 +227,7 @@ std::string stressManifest(const StressPoint& point) {
     // The quad faces +z; turned by -angle about x its normal is (0, sin a, cos a), a from the
     // camera's view direction (+z back to the camera). The box sits on it, turned alike.
     const double a = point.value("angle_deg"), r = a * M_PI / 180.0;
-    camera["position"] = at(0.0, 0.0, 3.0);
-    camera["look_at"] = at(0.0, 0.0, 0.0);
+    aim({0.0, 0.0, 3.0}, {0.0, 0.0, 0.0});
     objects.push_back({{"name", "plane"}, {"shape", "quad"}, {"size", {3.0, 3.0}},
                        {"transform", {{"translation", at(0, 0, 0)}, {"rotation_deg", vec(-a, 0, 0)}}}, {"material", checkerFloor}});
     objects.push_back({{"name", "box"}, {"shape", "box"}, {"size", vec(0.5, 0.5, 0.5)},
@@ -215,8 +239,7 @@ std::string stressManifest(const StressPoint& point) {
     constexpr double kDepth = 3.0, kHalfBox = 0.3;
     const double focal = 0.5 * height / std::tan(0.5 * kFovY * M_PI / 180.0);
     const double speed = exposure > 0.0 ? 2.0 * point.value("speed_px") * kDepth / (focal * exposure) : 0.0;
-    camera["position"] = at(0.0, 0.0, kDepth + kHalfBox);
-    camera["look_at"] = at(0.0, 0.0, 0.0);
+    aim({0.0, 0.0, kDepth + kHalfBox}, {0.0, 0.0, 0.0});
     objects.push_back({{"name", "wall"}, {"shape", "quad"}, {"size", {8.0, 5.0}}, {"transform", {{"translation", at(0, 0, -1.0)}}},
                        {"material", checkerFloor}});
     json box = {{"name", "box"}, {"shape", "box"}, {"size", vec(2 * kHalfBox, 2 * kHalfBox, 2 * kHalfBox)}, {"transform", {{"translation", at(0, 0, 0)}}},

@@ -85,4 +85,7 @@ add_dependencies(hardening_tests fxtruth)
 # families, the stability columns, the breaking-point summary and the gate's non-finite rule.
 fxtruth_test(stability_tests
   SOURCES effects/format_precision_test.cpp scenes/stress_scene_test.cpp pipeline/stability_summary_test.cpp
+          groundtruth/stress_truth_test.cpp pipeline/stress_sweep_test.cpp
   LIBS fxtruth::pipeline GTest::gmock)
+target_compile_definitions(stability_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
+add_dependencies(stability_tests fxtruth)

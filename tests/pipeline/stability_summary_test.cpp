@@ -60,15 +60,16 @@ TEST(StabilitySummary, TheFirstPointPastALimitIsTheBreakingPoint) {
 
 TEST(StabilitySummary, SmallerIsHarderForGapsAndOtherParametersSplitCurves) {
   ResultTable t;
-  for (double distance : {1.0, 1000.0}) {
+  for (double distance : {0.0, 1000.0}) {
     for (double gap : {0.001, 0.01, 0.1}) {
       const std::string scene = fmt::format("stress-slab.distance_m={}.gap_m={}", distance, gap);
       // Out of range output at the smallest gap, 1 km out only.
-      t.add(row(scene, 0.1, 1e-6, "d32f", distance > 1.0 && gap < 0.005 ? 3.0 : 0.0));
+      t.add(row(scene, 0.1, 1e-6, "d32f", distance > 0.0 && gap < 0.005 ? 3.0 : 0.0));
     }
   }
   const auto curves = stabilityCurves(t, StabilityLimits{});
-  // Two gap curves (one per distance) and three distance curves (one per gap).
+  // Two gap curves (one per distance) and three distance curves (one per gap); curves name the
+  // other axes that are not at their usual value (the fallback, distance 0 and gap 0.01).
   ASSERT_EQ(curves.size(), 5u);
   int gapCurves = 0;
   for (const auto& c : curves) {
@@ -80,11 +81,33 @@ TEST(StabilitySummary, SmallerIsHarderForGapsAndOtherParametersSplitCurves) {
       EXPECT_EQ(c.breaksAt, 2);
       EXPECT_THAT(c.points[2].reason, HasSubstr("3 px out of range"));
     } else {
-      EXPECT_EQ(c.fixed, "distance_m=1");
+      EXPECT_EQ(c.fixed, "");  // the others at their usual values
       EXPECT_EQ(c.breaksAt, -1);
     }
   }
   EXPECT_EQ(gapCurves, 2);
+}
+
+TEST(StabilitySummary, ScenesOfSeveralEntriesMeetOnOneCurve) {
+  // The image size as rendered (the row's width and height), names that spell the same point
+  // counted once, parameters left out at their fallback.
+  ResultTable t;
+  const auto sized = [](const std::string& scene, int w, int h, double rmse) {
+    ResultRow r = row(scene, rmse, 1e-6);
+    r.set("width", std::int64_t{w}).set("height", std::int64_t{h});
+    return r;
+  };
+  t.add(sized("stress-slab.gap_m=0.01", 48, 27, 0.1));
+  t.add(sized("stress-slab.thickness_m=0.01", 48, 27, 0.1));  // the same point again
+  t.add(sized("stress-slab.width_px=7", 7, 27, 0.12));
+  t.add(sized("stress-slab.width_px=1", 1, 27, 0.3));
+  const auto curves = stabilityCurves(t, StabilityLimits{});
+  ASSERT_EQ(curves.size(), 1u);
+  EXPECT_EQ(curves[0].axis, "width_px");
+  ASSERT_EQ(curves[0].points.size(), 3u);
+  EXPECT_EQ(curves[0].points[0].value, 48.0);
+  EXPECT_EQ(curves[0].points[2].value, 1.0);
+  EXPECT_EQ(curves[0].breaksAt, 2);
 }
 
 TEST(StabilitySummary, FormatsAndTiersAreCurvesOfTheirOwn) {

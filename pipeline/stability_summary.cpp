@@ -24,6 +24,22 @@ std::string formatOf(const ResultRow& row) {
   return f;
 }
 
+// A setting's label without its format knobs: the key of its reference-format twin.
+std::string withoutFormatKnobs(const std::string& label) {
+  std::string out;
+  std::size_t start = 0;
+  while (start <= label.size()) {
+    const std::size_t space = label.find(' ', start);
+    const std::string word = label.substr(start, space == std::string::npos ? std::string::npos : space - start);
+    const bool format = word.rfind("depth_format=", 0) == 0 || word.rfind("reversed_z=", 0) == 0 ||
+                        word.rfind("normal_encoding=", 0) == 0 || word.rfind("velocity_encoding=", 0) == 0;
+    if (!format && !word.empty()) out += (out.empty() ? "" : " ") + word;
+    if (space == std::string::npos) break;
+    start = space + 1;
+  }
+  return out;
+}
+
 struct StressRow {
   const ResultRow* row;
   StressPoint point;
@@ -103,6 +119,8 @@ std::vector<StabilityCurve> stabilityCurves(const ResultTable& rows, const Stabi
         const ResultRow& first = *curveRows.front()->row;
         c.effect = first.text("effect"), c.tier = first.text("tier"), c.setting = first.text("setting");
         c.format = formatOf(first), c.family = family.name, c.axis = axis, c.fixed = fixed;
+        c.reference = fmt::format("{}\n{}\n{}\n{}\n{}\n{}\n{}", c.effect, withoutFormatKnobs(c.setting), first.text("radius"),
+                                  first.text("gt.budget"), c.family, c.axis, c.fixed);
         const double easiest = numberOr(first, limits.errorMetric, std::nan(""));
         for (const StressRow* r : curveRows) {
           StabilityPoint p;
@@ -113,20 +131,41 @@ std::vector<StabilityCurve> stabilityCurves(const ResultTable& rows, const Stabi
           p.fpRms = numberOr(*r->row, "fp.rms", std::nan(""));
           p.outOfRange = numberOr(*r->row, "output.out_of_range", 0.0);
           p.truthNonFinite = numberOr(*r->row, "gt.nonfinite", 0.0);
-          std::vector<std::string> why;
-          if (p.outOfRange > 0) why.push_back(fmt::format("{} px out of range", p.outOfRange));
-          if (p.truthNonFinite > 0) why.push_back(fmt::format("truth non-finite at {} px", p.truthNonFinite));
-          if (!std::isfinite(p.error)) why.push_back(limits.errorMetric + " not finite");
-          if (p.errorGrowth > limits.errorGrowth) {
-            why.push_back(fmt::format("{} +{:.3g} > {:.3g}", limits.errorMetric, p.errorGrowth, limits.errorGrowth));
-          }
-          if (!(p.fpMax <= limits.fpMax)) why.push_back(fmt::format("fp.max {:.3g} > {:.3g}", p.fpMax, limits.fpMax));
-          for (const auto& w : why) p.reason += (p.reason.empty() ? "" : "; ") + w;
-          if (!p.reason.empty() && c.breaksAt < 0) c.breaksAt = static_cast<int>(c.points.size());
           c.points.push_back(std::move(p));
         }
         curves.push_back(std::move(c));
       }
+    }
+  }
+  // What each format costs over the reference format at the same point, then the verdicts.
+  std::map<std::string, const StabilityCurve*> references;
+  for (const auto& c : curves) {
+    if (c.format == "linear" || c.format == "float") references.emplace(c.reference, &c);
+  }
+  for (auto& c : curves) {
+    const auto ref = references.find(c.reference);
+    for (auto& p : c.points) {
+      p.formatCost = std::nan("");
+      if (ref == references.end()) continue;
+      for (const auto& q : ref->second->points) {
+        if (q.value == p.value) p.formatCost = p.error - q.error;
+      }
+    }
+    for (std::size_t i = 0; i < c.points.size(); ++i) {
+      StabilityPoint& p = c.points[i];
+      std::vector<std::string> why;
+      if (p.outOfRange > 0) why.push_back(fmt::format("{} px out of range", p.outOfRange));
+      if (p.truthNonFinite > 0) why.push_back(fmt::format("truth non-finite at {} px", p.truthNonFinite));
+      if (!std::isfinite(p.error)) why.push_back(limits.errorMetric + " not finite");
+      if (p.errorGrowth > limits.errorGrowth) {
+        why.push_back(fmt::format("{} +{:.3g} > {:.3g}", limits.errorMetric, p.errorGrowth, limits.errorGrowth));
+      }
+      if (p.formatCost > limits.formatCost) {
+        why.push_back(fmt::format("format +{:.3g} > {:.3g}", p.formatCost, limits.formatCost));
+      }
+      if (!(p.fpMax <= limits.fpMax)) why.push_back(fmt::format("fp.max {:.3g} > {:.3g}", p.fpMax, limits.fpMax));
+      for (const auto& w : why) p.reason += (p.reason.empty() ? "" : "; ") + w;
+      if (!p.reason.empty() && c.breaksAt < 0) c.breaksAt = static_cast<int>(i);
     }
   }
   std::stable_sort(curves.begin(), curves.end(), [](const StabilityCurve& a, const StabilityCurve& b) {
@@ -139,22 +178,26 @@ std::vector<StabilityCurve> stabilityCurves(const ResultTable& rows, const Stabi
 std::string stabilityMarkdown(const std::vector<StabilityCurve>& curves, const StabilityLimits& limits) {
   std::string md = fmt::format(
       "Breaking points: along each axis from its easiest value to its hardest, the first value at which {} "
-      "grew by more than {} over the easiest, fp.max (|GPU - double twin|) passed {}, or the output left its "
-      "range or the truth was not finite.\n\n",
-      limits.errorMetric, limits.errorGrowth, limits.fpMax);
-  md += "| effect | tier | format | family | axis | other parameters | curve (easy to hard) | breaks at | why | error there | fp.max there |\n";
-  md += "|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "grew by more than {} over the easiest, the format cost more than {} of it over the same setting in the "
+      "reference format (AO linear depth and float normals, motion blur float velocity), fp.max "
+      "(|GPU - double twin|) passed {}, or the output left its range or the truth was not finite.\n\n",
+      limits.errorMetric, limits.errorGrowth, limits.formatCost, limits.fpMax);
+  md += "| effect | tier | format | family | axis | other parameters | curve (easy to hard) | breaks at | why | error there | format cost there | fp.max there |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  const auto cost = [](const StabilityPoint& p) {
+    return std::isfinite(p.formatCost) ? fmt::format("{:+.3g}", p.formatCost) : std::string();
+  };
   for (const auto& c : curves) {
     const auto& front = c.points.front();
     const auto& back = c.points.back();
     const std::string curve = fmt::format("{} .. {}", front.value, back.value);
     if (c.breaksAt < 0) {
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | holds | | {:.3g} | {:.3g} |\n", c.effect, c.tier, c.format,
-                        c.family, c.axis, c.fixed, curve, back.error, back.fpMax);
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | holds | | {:.3g} | {} | {:.3g} |\n", c.effect, c.tier,
+                        c.format, c.family, c.axis, c.fixed, curve, back.error, cost(back), back.fpMax);
     } else {
       const auto& p = c.points[static_cast<std::size_t>(c.breaksAt)];
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3g} | {:.3g} |\n", c.effect, c.tier, c.format,
-                        c.family, c.axis, c.fixed, curve, p.value, p.reason, p.error, p.fpMax);
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3g} | {} | {:.3g} |\n", c.effect, c.tier,
+                        c.format, c.family, c.axis, c.fixed, curve, p.value, p.reason, p.error, cost(p), p.fpMax);
     }
   }
   return md;
@@ -178,6 +221,7 @@ void writeStabilityOutputs(const ResultTable& rows, const StabilityLimits& limit
       r.set("family", c.family).set("axis", c.axis).set("fixed", c.fixed).set("value", p.value);
       r.set("step", static_cast<std::int64_t>(i));
       r.set("error_metric", limits.errorMetric).set("error", p.error).set("error_growth", p.errorGrowth);
+      r.set("format_cost", p.formatCost);
       r.set("fp.max", p.fpMax).set("fp.rms", p.fpRms);
       r.set("output.out_of_range", p.outOfRange).set("gt.nonfinite", p.truthNonFinite);
       r.set("past_limit", !p.reason.empty()).set("reason", p.reason);

@@ -149,9 +149,10 @@ SweepSpec parseSweepSpec(const std::string& text, const fs::path& file) {
     spec.stability.errorMetric = st.string("error_metric", spec.stability.errorMetric);
     spec.stability.errorGrowth = st.number("error_growth", spec.stability.errorGrowth);
     spec.stability.fpMax = st.number("fp_max", spec.stability.fpMax);
+    spec.stability.formatCost = st.number("format_cost", spec.stability.formatCost);
     st.rejectUnknown();
-    if (!(spec.stability.errorGrowth >= 0.0) || !(spec.stability.fpMax >= 0.0)) {
-      throw makeError("{}: error_growth and fp_max must be >= 0", top.at("stability"));
+    if (!(spec.stability.errorGrowth >= 0.0) || !(spec.stability.fpMax >= 0.0) || !(spec.stability.formatCost >= 0.0)) {
+      throw makeError("{}: error_growth, format_cost and fp_max must be >= 0", top.at("stability"));
     }
   }
   spec.source = doc;

@@ -121,6 +121,36 @@ TEST(StabilitySummary, FormatsAndTiersAreCurvesOfTheirOwn) {
   EXPECT_EQ(curves[1].format, "d32f");
 }
 
+TEST(StabilitySummary, AFormatBreaksWhereItCostsMoreThanTheReferenceFormat) {
+  // The same setting in linear depth and in D24: D24 costs 0.008 more at 400 m, past 0.005,
+  // while the error itself grew by less than 0.05 in both.
+  ResultTable t;
+  const double linear[] = {0.08, 0.085, 0.084}, d24[] = {0.08, 0.087, 0.092};
+  const double views[] = {1, 100, 400};
+  for (int i = 0; i < 3; ++i) {
+    const std::string scene = fmt::format("stress-slab.view_m={}", views[i]);
+    ResultRow a = row(scene, linear[i], 1e-6, "linear");
+    a.set("setting", std::string("dx11"));
+    t.add(a);
+    ResultRow b = row(scene, d24[i], 1e-6, "d24");
+    b.set("setting", std::string("dx11 depth_format=d24"));
+    t.add(b);
+  }
+  const auto curves = stabilityCurves(t, StabilityLimits{});
+  ASSERT_EQ(curves.size(), 2u);
+  for (const auto& c : curves) {
+    if (c.format == "linear") {
+      EXPECT_EQ(c.breaksAt, -1);
+      EXPECT_EQ(c.points[2].formatCost, 0.0);
+    } else {
+      EXPECT_EQ(c.format, "d24");
+      EXPECT_EQ(c.breaksAt, 2);
+      EXPECT_NEAR(c.points[2].formatCost, 0.008, 1e-12);
+      EXPECT_THAT(c.points[2].reason, HasSubstr("format +0.008 > 0.005"));
+    }
+  }
+}
+
 TEST(StabilitySummary, FilesOnlyForStressSweeps) {
   testing::TempDir dir;
   ResultTable t;

@@ -175,6 +175,51 @@ std::vector<StabilityCurve> stabilityCurves(const ResultTable& rows, const Stabi
   return curves;
 }
 
+std::string breakingPointTable(const std::vector<StabilityCurve>& curves) {
+  std::string md;
+  for (const char* effect : {"ao", "motion_blur"}) {
+    // Columns: tier x format; rows: family, axis and the other axes; cells: the breaking point.
+    std::vector<std::pair<std::string, std::string>> columns;
+    std::vector<std::string> rows;
+    std::map<std::pair<std::string, std::pair<std::string, std::string>>, std::string> cells;
+    for (const auto& c : curves) {
+      if (c.effect != effect) continue;
+      const auto column = std::pair{c.tier, c.format};
+      if (std::find(columns.begin(), columns.end(), column) == columns.end()) columns.push_back(column);
+      const std::string row = fmt::format("| {} | {} | {} |", c.family, c.axis, c.fixed);
+      if (std::find(rows.begin(), rows.end(), row) == rows.end()) rows.push_back(row);
+      std::string cell = "holds";
+      if (c.breaksAt >= 0) {
+        const auto& p = c.points[static_cast<std::size_t>(c.breaksAt)];
+        const std::string& r = p.reason;
+        const char* why = r.find("out of range") != std::string::npos ? "range"
+                          : r.find("truth") != std::string::npos    ? "truth"
+                          : r.find("fp.max") != std::string::npos   ? "fp"
+                          : r.find("format") == 0                   ? "format"
+                                                                    : "error";
+        cell = fmt::format("{} ({})", p.value, why);
+      }
+      cells[{row, column}] = cell;
+    }
+    if (columns.empty()) continue;
+    std::sort(columns.begin(), columns.end());
+    md += fmt::format("\n{}: the breaking point per tier and format (holds: none up to the hardest value)\n\n| family | axis | other parameters |", effect);
+    for (const auto& [tier, format] : columns) md += fmt::format(" {} {} |", tier, format);
+    md += "\n|---|---|---|";
+    for (std::size_t i = 0; i < columns.size(); ++i) md += "---|";
+    md += "\n";
+    for (const auto& row : rows) {
+      md += row;
+      for (const auto& column : columns) {
+        const auto it = cells.find({row, column});
+        md += " " + (it == cells.end() ? std::string() : it->second) + " |";
+      }
+      md += "\n";
+    }
+  }
+  return md;
+}
+
 std::string stabilityMarkdown(const std::vector<StabilityCurve>& curves, const StabilityLimits& limits) {
   std::string md = fmt::format(
       "Breaking points: along each axis from its easiest value to its hardest, the first value at which {} "
@@ -182,6 +227,10 @@ std::string stabilityMarkdown(const std::vector<StabilityCurve>& curves, const S
       "reference format (AO linear depth and float normals, motion blur float velocity), fp.max "
       "(|GPU - double twin|) passed {}, or the output left its range or the truth was not finite.\n\n",
       limits.errorMetric, limits.errorGrowth, limits.formatCost, limits.fpMax);
+  md += "Why: error (the error grew), format (the format cost), fp (float vs double), range (output out of "
+        "range), truth (not finite).\n";
+  md += breakingPointTable(curves);
+  md += "\nEvery curve:\n\n";
   md += "| effect | tier | format | family | axis | other parameters | curve (easy to hard) | breaks at | why | error there | format cost there | fp.max there |\n";
   md += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   const auto cost = [](const StabilityPoint& p) {

@@ -48,7 +48,8 @@ struct StabilityCurve {
 void writeStabilityOutputs(const ResultTable& rows, const StabilityLimits& limits,
                            const std::filesystem::path& folder);
 
-// The markdown table alone (the summary file and docs/stability.md).
+// The breaking point per tier and format (one table per effect: a row per family, axis and
+// other axes, a column per tier and format), then one line per curve.
 [[nodiscard]] std::string stabilityMarkdown(const std::vector<StabilityCurve>& curves, const StabilityLimits& limits);
 
 }  // namespace fxt

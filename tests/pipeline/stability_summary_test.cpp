@@ -149,6 +149,10 @@ TEST(StabilitySummary, AFormatBreaksWhereItCostsMoreThanTheReferenceFormat) {
       EXPECT_THAT(c.points[2].reason, HasSubstr("format +0.008 > 0.005"));
     }
   }
+  // The table per tier and format.
+  EXPECT_THAT(stabilityMarkdown(curves, StabilityLimits{}),
+              HasSubstr("| family | axis | other parameters | dx11 d24 | dx11 linear |\n|---|---|---|---|---|\n"
+                        "| slab | view_m |  | 400 (format) | holds |"));
 }
 
 TEST(StabilitySummary, FilesOnlyForStressSweeps) {

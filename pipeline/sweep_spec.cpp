@@ -5,8 +5,8 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "scenes/json_fields.h"
 #include "pipeline/stress_axes.h"
+#include "scenes/json_fields.h"
 #include "scenes/scene_library.h"
 
 namespace fxt {

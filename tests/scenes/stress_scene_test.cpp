@@ -185,5 +185,19 @@ TEST(StressAxes, BadFamilyObjectsNameTheField) {
   EXPECT_THAT(errorOfSpec(R"([3])"), HasSubstr("scenes[0]: expected a scene name or path, or a stress family object"));
 }
 
+TEST(StressAxes, TheSpecStatesItsBreakingPointLimits) {
+  const auto parse = [](const std::string& stability) {
+    return parseSweepSpec(R"({"scenes": ["stress-slab"], "ao": [{}], "stability": )" + stability + "}", "t.sweep.json");
+  };
+  const SweepSpec spec = parse(R"({"error_metric": "edges.rmse", "error_growth": 0.02, "format_cost": 0.001, "fp_max": 1e-4})");
+  EXPECT_EQ(spec.stability.errorMetric, "edges.rmse");
+  EXPECT_EQ(spec.stability.errorGrowth, 0.02);
+  EXPECT_EQ(spec.stability.formatCost, 0.001);
+  EXPECT_EQ(spec.stability.fpMax, 1e-4);
+  EXPECT_EQ(parseSweepSpec(R"({"scenes": ["stress-slab"], "ao": [{}]})", "t.sweep.json").stability.errorGrowth, 0.05);
+  EXPECT_THROW((void)parse(R"({"fp_max": -1})"), Error);
+  EXPECT_THROW((void)parse(R"({"growth": 0.1})"), Error);
+}
+
 }  // namespace
 }  // namespace fxt

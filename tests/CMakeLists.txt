@@ -106,3 +106,12 @@ add_test(NAME report.browser
          COMMAND ${FXTRUTH_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/report_browser_test.py
                  $<TARGET_FILE:fxtruth> ${PROJECT_SOURCE_DIR})
 set_tests_properties(report.browser PROPERTIES TIMEOUT 600)
+
+# stability (issue 15): closed-form precision of the production formats, the stress scene
+# families, the stability columns, the breaking-point summary and the gate's non-finite rule.
+fxtruth_test(stability_tests
+  SOURCES effects/format_precision_test.cpp scenes/stress_scene_test.cpp pipeline/stability_summary_test.cpp
+          groundtruth/stress_truth_test.cpp pipeline/stress_sweep_test.cpp
+  LIBS fxtruth::pipeline GTest::gmock)
+target_compile_definitions(stability_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
+add_dependencies(stability_tests fxtruth)

@@ -4,6 +4,7 @@
 #include <glslang/build_info.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <vector>
 
 #include "core/content_hash.h"
@@ -27,6 +28,9 @@ std::string folderHash(const fs::path& root) {
 Versions collectVersions(const std::string& device, const fs::path& shaderRoot) {
   Versions v;
   v.fxtruth = FXTRUTH_VERSION;
+  // A test hook: another recorded version without another build, so the suite can show that a
+  // new version recomputes every stored row (docs/testing.md). Unset in normal use.
+  if (const char* tag = std::getenv("FXTRUTH_VERSION_TAG"); tag && *tag) v.fxtruth += std::string("+") + tag;
   v.embree = EmbreeDevice::version();
   v.glslang = fmt::format("{}.{}.{}", GLSLANG_VERSION_MAJOR, GLSLANG_VERSION_MINOR, GLSLANG_VERSION_PATCH);
   v.device = device;

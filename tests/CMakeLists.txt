@@ -27,10 +27,12 @@ fxtruth_test(groundtruth_tests
           groundtruth/mb_estimator_test.cpp groundtruth/mb_integrator_test.cpp
           groundtruth/mb_truth_test.cpp groundtruth/motion_footprint_test.cpp
           groundtruth/memory_estimate_test.cpp
+          groundtruth/truth_key_test.cpp groundtruth/statistics_power_test.cpp
   LIBS fxtruth::groundtruth TBB::tbb GTest::gmock)
 
 fxtruth_test(app_tests
   SOURCES app/cli_test.cpp app/run_test.cpp app/doc_examples_test.cpp app/gate_test.cpp app/store_cli_test.cpp
+          app/truth_cli_test.cpp
   LIBS fxtruth::core nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(app_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
 add_dependencies(app_tests fxtruth)
@@ -43,7 +45,7 @@ fxtruth_test(effects_tests
           effects/motion_blur_properties_test.cpp effects/shade_cli_test.cpp
           effects/ao_settings_test.cpp effects/ao_parity_test.cpp effects/ao_properties_test.cpp
           effects/ao_precision_test.cpp effects/ao_shade_cli_test.cpp effects/shader_edit_test.cpp
-          effects/knob_table_test.cpp
+          effects/knob_table_test.cpp effects/motion_blur_oracle_test.cpp effects/ao_oracle_test.cpp
   LIBS fxtruth::effects fxtruth::groundtruth fxtruth::scenes TBB::tbb GTest::gmock)
 target_compile_definitions(effects_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
 add_dependencies(effects_tests fxtruth)
@@ -56,6 +58,7 @@ fxtruth_test(pipeline_tests
   SOURCES pipeline/result_table_test.cpp pipeline/sweep_test.cpp pipeline/sweep_plan_test.cpp
           pipeline/sweep_outputs_test.cpp pipeline/tolerances_test.cpp pipeline/row_store_test.cpp
           pipeline/store_test.cpp
+          pipeline/key_coverage_test.cpp
   LIBS fxtruth::pipeline nlohmann_json::nlohmann_json GTest::gmock)
 # The tidy-tables check loads a run's tables in pandas (the same venv: tools/bootstrap.sh --tests).
 target_compile_definitions(pipeline_tests PRIVATE
@@ -67,6 +70,7 @@ fxtruth_test(metrics_tests
           metrics/flip_test.cpp metrics/flip_parity_test.cpp metrics/noise_aware_test.cpp
           metrics/affine_fit_test.cpp metrics/ao_decomposition_test.cpp
           metrics/comparison_test.cpp metrics/separable_filter_test.cpp
+          metrics/noise_aware_power_test.cpp
   LIBS fxtruth::metrics)
 target_compile_definitions(metrics_tests PRIVATE
   FXTRUTH_FLIP_PYTHON="${FXTRUTH_FLIP_PYTHON}"

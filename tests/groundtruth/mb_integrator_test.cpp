@@ -379,8 +379,10 @@ TEST(MbIntegrator, StandardErrorIsHonest) {
   std::cout << "[ measured ] within 2 sigma: " << fraction << " of " << counted
             << " pixels; rms stderr / rms error " << std::sqrt(se2 / err2) << "\n";
   EXPECT_GT(counted, 1500);
-  EXPECT_NEAR(fraction, 0.936, 0.03);
-  EXPECT_NEAR(std::sqrt(se2 / err2), 1.0, 0.15);
+  // The full floor where replicates agree (the design mb_estimator.h rejects) measures 0.952
+  // and 1.06 here: the tolerances sit inside those gaps (StatisticsPower has the tighter test).
+  EXPECT_NEAR(fraction, 0.936, 0.013);
+  EXPECT_NEAR(std::sqrt(se2 / err2), 1.0, 0.04);
 }
 
 TEST(MbIntegrator, AdaptiveSamplesReachTheTargetOrTheBudget) {

@@ -15,6 +15,7 @@
 #include "groundtruth/ao_integrator.h"
 #include "groundtruth/embree_device.h"
 #include "groundtruth/gbuffer.h"
+#include "groundtruth/mb_estimator.h"
 #include "scenes/scene_library.h"
 
 namespace fxt {
@@ -94,6 +95,38 @@ TEST(StatisticsPower, CoverageAtFourReplicatesIsStudentsWithThreeDegrees) {
   EXPECT_NEAR(studentT3Within(2.0 * std::sqrt(0.75)), 0.8183, 1e-4);
   std::cout << "[ measured ] K=4: within 2 SE " << z.within2 << " (Student " << expected << ")\n";
   EXPECT_NEAR(z.within2, expected, 0.01);
+}
+
+TEST(StatisticsPower, MotionBlurFloorIsCalibratedOnASingleEdgeWhereTheFullFloorIsNot) {
+  // One edge crossing the pixel at a random fraction f of the shutter: color 1 before, 0 after,
+  // truth f. Stratified times leave each replicate one random stratum across the edge, so its
+  // replicates often agree and the resolution floor decides the error bar (mb_estimator.h).
+  // The chosen floor (sqrt(6 E[f (1 - f)]) = 0.53 of AO's for 8 agreeing draws) gives the
+  // coverage and the rms ratio of Student's t15; the full floor of AO (the alternative the docs
+  // reject) overstates the error where replicates agree: measured 0.9545 within 2 sigma and an
+  // rms stderr / rms error of 1.054 with it, against 0.9361 and 1.000 with the chosen floor
+  // (t15: 0.936 and 1). The tolerances, 0.008 and 0.03, are under half those gaps; 0.008 is 4.7
+  // binomial SEs (0.0017 over 20000 points).
+  MbSettings s;
+  const int points = 20000;
+  int within = 0;
+  double err2 = 0.0, se2 = 0.0;
+  for (int p = 0; p < points; ++p) {
+    const std::uint32_t seed = hash32(static_cast<std::uint32_t>(p) + 1234u);
+    const double f = 0.05 + 0.9 * (hash32(seed) / 4294967296.0);
+    const MbEstimate e = estimateShutterAverage(s, seed, [&](std::span<const double> u, std::span<dvec3> colors) {
+      for (std::size_t i = 0; i < u.size(); ++i) colors[i] = dvec3(u[i] < f ? 1.0 : 0.0);
+    });
+    const double err = e.color.r - f;
+    within += std::abs(err) <= 2.0 * e.stderr.r;
+    err2 += err * err;
+    se2 += e.stderr.r * e.stderr.r;
+  }
+  const double coverage = double(within) / points, ratio = std::sqrt(se2 / err2);
+  std::cout << "[ measured ] single edge, motion-blur floor: within 2 sigma " << coverage
+            << ", rms stderr / rms error " << ratio << "\n";
+  EXPECT_NEAR(coverage, 0.936, 0.008);
+  EXPECT_NEAR(ratio, 1.0, 0.03);
 }
 
 TEST(StatisticsPower, RayOffsetIsBoundedFromBothSides) {

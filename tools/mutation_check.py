@@ -147,7 +147,7 @@ def run_tests(build: Path, regex: str, jobs: int, timeout: float, log) -> tuple[
 
 
 def failed_tests(out: str) -> list[str]:
-    return re.findall(r"^\s*\d+ - (\S+) \(", out, re.M)
+    return re.findall(r"^\s*\d+ - (\S+)", out, re.M)
 
 
 def done_before(results_path: Path) -> set[str]:
@@ -176,6 +176,7 @@ def main() -> int:
     args = ap.parse_args()
 
     corpus = load_corpus(args.corpus)
+    every_id = {m["id"] for m in corpus}
     if args.only:
         corpus = [m for m in corpus if re.search(args.only, m["id"])]
     src = REPO if args.in_place else args.snapshot.resolve()
@@ -219,8 +220,9 @@ def main() -> int:
 
     results = []
     if args.resume and results_path.exists():
-        ids = {m["id"] for m in corpus}
-        results = [r for r in json.loads(results_path.read_text()) if r["id"] in ids and r["outcome"] != "error"]
+        # Every earlier outcome of a mutant still in the corpus is kept, --only or not, so runs
+        # over parts of the corpus add up to one table.
+        results = [r for r in json.loads(results_path.read_text()) if r["id"] in every_id and r["outcome"] != "error"]
     done = {r["id"] for r in results}
     try:
         for n, m in enumerate(corpus, 1):

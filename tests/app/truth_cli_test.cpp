@@ -102,6 +102,20 @@ TEST(TruthCli, TruthAoWritesEachRadiusAndPrintsItsMeansThenReusesTheCache) {
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(0, std::memcmp(a.data(), b.data(), a.size_bytes())) << "the cache returns the same bits";
 
+  // A scene with sky: sky pixels have no value and stay out of the means (floor-wall shows none).
+  const auto patch = dir.write("patch.scene.json", R"({"name": "patch", "effects": {"ao": {"radii": [0.5]}},
+    "resolution": [32, 18], "camera": {"position": [0, 1.6, 4], "look_at": [0, 0.4, 0]},
+    "objects": [{"name": "floor", "shape": "plane", "size": [2, 2]},
+                {"name": "box", "shape": "box", "size": [0.5, 0.5, 0.5], "transform": {"translation": [0, 0.25, 0]}}]})");
+  const auto sky = testing::runFxtruth(dir, "truth ao " + patch.string() + " --max-samples 32 --target-stderr 0 -o " +
+                                                (dir / "sky").string());
+  ASSERT_EQ(sky.exitCode, 0) << sky.output;
+  const Means withSky = aoMeans(readExr(dir / "sky" / "patch.ao.r0.5.exr"));
+  EXPECT_GT(withSky.pixels, 20u);
+  EXPECT_LT(withSky.pixels, 32u * 18u / 2u) << "most of the frame is sky";
+  EXPECT_NEAR(printed(sky.output, "patch ao r=0.5 ", "mean V "), withSky.value, 6e-5);
+  EXPECT_NEAR(printed(sky.output, "patch ao r=0.5 ", "mean samples "), withSky.samples, 0.5);
+
   // --no-cache: computed again, no cache folder.
   const auto third = testing::runFxtruth(dir, "truth ao floor-wall --resolution 16 9 --radius 0.5 --max-samples 32 "
                                               "--target-stderr 0 --no-cache -o " + (dir / "fresh").string());
@@ -146,6 +160,20 @@ TEST(TruthCli, TruthMbWritesBlurredAndSharpAndPrintsTheShutter) {
   const auto second = testing::runFxtruth(dir, args);
   ASSERT_EQ(second.exitCode, 0) << second.output;
   EXPECT_THAT(second.output, HasSubstr("cornell-box mb: from the cache (no rays traced)"));
+
+  // At 4 x 2 pixels one pixel more or less in a mean shows in its printed digits.
+  const auto tiny = testing::runFxtruth(dir, "truth mb cornell-box --resolution 4 2 --exposure 1 --max-samples 64 "
+                                                 "--target-stderr 0 --no-cache -o " + (dir / "tiny").string());
+  ASSERT_EQ(tiny.exitCode, 0) << tiny.output;
+  {
+    const Image small = readExr(dir / "tiny" / "cornell-box.mb.exr");
+    auto sn = small.channel("mb.samples");
+    double sum = 0.0;
+    for (float v : sn) sum += v;
+    EXPECT_EQ(sn.size(), 8u);
+    EXPECT_GT(sum, 8.0) << "some pixel is integrated, so the mean is not 1";
+    EXPECT_NEAR(printed(tiny.output, "cornell-box mb: shutter", "mean samples "), sum / 8.0, 0.5);
+  }
 
   // Exposure 0: nothing moves while the shutter is open: the sharp frame, stderr 0.
   const auto still = testing::runFxtruth(dir, "truth mb cornell-box --resolution 16 9 --exposure 0 -o " +

@@ -36,6 +36,17 @@ TEST(Sobol, FirstTwoDimensionsAreKnownValues) {
   }
 }
 
+TEST(Sobol, HigherDimensionsStartWithJoeKuosDirectionNumbers) {
+  // Point 2^(k-1) of a dimension is its direction number v_k = m_k / 2^k. Joe and Kuo's table
+  // (new-joe-kuo-6.21201): dimension 3 (s = 2, a = 1): m = 1, 3, then m_3 = 2 m_2 ^ 4 m_1 ^ m_1
+  // = 3; dimension 4 (s = 3, a = 1): m = 1, 3, 1; dimension 5 (s = 3, a = 2): m = 1, 1, 1.
+  const double kScale = 1.0 / 4294967296.0;
+  const double v[3][3] = {{0.5, 0.75, 0.375}, {0.5, 0.75, 0.125}, {0.5, 0.25, 0.125}};
+  for (int d = 2; d < 5 && d < kSobolDimensions; ++d) {
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(sobolBits(1u << k, d) * kScale, v[d - 2][k]) << "dimension " << d << " point " << (1 << k);
+  }
+}
+
 TEST(Sobol, EveryDimensionStratifiesAndPairsFormNets) {
   const double kScale = 1.0 / 4294967296.0;
   for (int d = 0; d < kSobolDimensions; ++d) {

@@ -41,8 +41,8 @@ struct Pixel {
 //   0..7   static background, depth 5
 //   8..11  a foreground bar, depth 1, moving 6 px right: the fastest, so v_N = (6, 0)
 //   12..15 static background, depth 5
-//   16..19 a second object, depth 3, moving 4 px left: its taps 4 px apart sit on the
-//          cylinder's smooth edge (d = s)
+//   16..19 a second object, depth 3, moving 4.125 px left: its taps 4 px apart sit on the
+//          cylinder's smooth edge off its middle (d = 0.97 s; at d = s any edge width gives 1/2)
 //   20..21 its continuation 0.04 behind it (depth 3.04): inside the 0.1 soft depth extent
 //   22..23 static background, depth 5
 std::vector<Pixel> scene() {
@@ -56,8 +56,8 @@ std::vector<Pixel> scene() {
     q.vy = 0.0;
     q.z = 5.0;
     if (x >= 8 && x <= 11) q.vx = 6.0, q.z = 1.0;
-    if (x >= 16 && x <= 19) q.vx = -4.0, q.z = 3.0;
-    if (x >= 20 && x <= 21) q.vx = -4.0, q.z = 3.04;
+    if (x >= 16 && x <= 19) q.vx = -4.125, q.z = 3.0;
+    if (x >= 20 && x <= 21) q.vx = -4.125, q.z = 3.04;
   }
   return p;
 }
@@ -204,14 +204,14 @@ TEST(MotionBlurOracle, AStillPixelNextToTheBarTakesTheBarByHand) {
   //          the center's cylinder (speed 1/2) is 0 at d >= 0.525: no mutual term.
   //   14:    background at the same depth: both compares 1, but cones and cylinders of
   //          speed 1/2 are 0 at d = 2: weight 0.
-  //   16:    the second object at depth 3, in front, speed 4: cone(4, 4) = 0, and the center's
-  //          cylinder is 0: weight 0.
-  // Center: 1 / max(0, 1/2) = 2. So out = (2 C12 + C8 / 3 + 2 C10 / 3) / (2 + 1).
+  //   16:    the second object at depth 3, in front, speed 4.125: cone = 1 - 4 / 4.125 = 1/33,
+  //          and the center's cylinder is 0: no mutual term.
+  // Center: 1 / max(0, 1/2) = 2. So out = (2 C12 + C8 / 3 + 2 C10 / 3 + C16 / 33) / (3 + 1/33).
   const std::vector<Pixel> p = scene();
   const MotionBlurEffect effect(lavapipe(), testing::builtinShaders(), settingsOf({}));
   const MotionBlurRun run = effect.run(inputsOf(p));
   auto c = [&](int x) { return glm::dvec3(p[x].r, p[x].g, p[x].b); };
-  const glm::dvec3 want = (2.0 * c(12) + c(8) / 3.0 + 2.0 * c(10) / 3.0) / 3.0;
+  const glm::dvec3 want = (2.0 * c(12) + c(8) / 3.0 + 2.0 * c(10) / 3.0 + c(16) / 33.0) / (3.0 + 1.0 / 33.0);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(run.output.at(12, 0)[k], want[k], 1e-5) << k;
   // Pixel 2, far from anything that moves: its own color, exactly.
   for (int k = 0; k < 3; ++k) EXPECT_EQ(run.output.at(2, 0)[k], float(c(2)[k])) << k;

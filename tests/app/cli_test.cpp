@@ -15,7 +15,8 @@ using testing::runFxtruth;
 TEST(Cli, HelpOnEveryVerb) {
   testing::TempDir dir;
   for (const char* verb : {"", "scenes", "gbuffer", "truth ao", "truth mb", "shade mb", "shade ao",
-                           "sweep", "run"}) {
+                           "sweep", "run", "gate", "report", "baseline create", "baseline update",
+                           "baseline approve"}) {
     const auto r = runFxtruth(dir, std::string(verb) + " --help");
     EXPECT_EQ(r.exitCode, 0) << verb << "\n" << r.output;
     EXPECT_THAT(r.output, HasSubstr("Usage")) << verb;

@@ -182,7 +182,9 @@ void expectOracle(const Options& o) {
   EXPECT_GT(cov.mutual, 0);
   EXPECT_GT(cov.cylinderEdge, 0);
   EXPECT_GT(cov.softDepth, 0);
-  if (o.alternate) EXPECT_GT(cov.alongCenter, 0);
+  if (o.alternate) {
+    EXPECT_GT(cov.alongCenter, 0);
+  }
   ::testing::Test::RecordProperty("worst_abs_error", std::to_string(worst));
 }
 
@@ -262,7 +264,9 @@ TEST(MotionBlurOracle, UnormVelocityEncodesRoundHalfUpAndKeepBothEnds) {
       }
       EXPECT_NEAR(packed.x, wantX, 1e-7) << "v = " << k.v;
       EXPECT_NEAR(packed.y, wantY, 1e-7) << "v = " << k.v;
-      if (wantX == 0.0 || wantX == 1.0) EXPECT_EQ(packed.x, float(wantX)) << "the ends are exact";
+      if (wantX == 0.0 || wantX == 1.0) {
+        EXPECT_EQ(packed.x, float(wantX)) << "the ends are exact";
+      }
       EXPECT_EQ(packed.z, 1.0f) << "depth passes through";
     }
   }

@@ -243,6 +243,33 @@ struct AccessorView {
   }
 };
 
+// tinygltf hands an embedded image's bufferView to the decoder as `&buffer.data[byteOffset]`
+// and `byteLength` without checking either against the buffer (2.7.0), so a hostile view makes
+// stb_image read past the buffer. This loader checks the view against the buffer first (the
+// model being parsed is the user pointer: tinygltf fills it in place, buffers before images),
+// then decodes with tinygltf's own stb_image loader. A file image's bytes are its own vector.
+bool loadImageInBounds(tinygltf::Image* image, const int index, std::string* err, std::string* warn,
+                       int width, int height, const unsigned char* bytes, int size, void* model) {
+  if (image->bufferView >= 0) {
+    const auto& m = *static_cast<const tinygltf::Model*>(model);
+    const auto view = static_cast<std::size_t>(image->bufferView);
+    const tinygltf::BufferView& bv = m.bufferViews.at(view);  // tinygltf checked both indices
+    const tinygltf::Buffer& buffer = m.buffers.at(static_cast<std::size_t>(bv.buffer));
+    const std::size_t have = buffer.data.size();
+    if (bv.byteOffset > have || bv.byteLength > have - bv.byteOffset ||
+        bv.byteLength > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+      if (err) {
+        *err += fmt::format("image {}: bufferView {} (bytes {} + {}) runs past the end of buffer {} "
+                            "({} bytes)\n", index, image->bufferView, bv.byteOffset, bv.byteLength,
+                            bv.buffer, have);
+      }
+      return false;
+    }
+    bytes = buffer.data.data() + bv.byteOffset;
+  }
+  return tinygltf::LoadImageData(image, index, err, warn, width, height, bytes, size, nullptr);
+}
+
 // Every file tinygltf opens (the glTF itself, external buffers and images) passes through here:
 // the path must lie inside the scene's folder (symlinks resolved) unless allowed, and be a
 // regular file. tinygltf joins a URI to the glTF's folder, then tries it relative to the working
@@ -421,6 +448,7 @@ class Importer {
                    options_.allowOutsideAssets);
     tinygltf::TinyGLTF loader;
     loader.SetFsCallbacks(gate.callbacks());
+    loader.SetImageLoader(&loadImageInBounds, &model_);
     std::string err;
     std::string warn;
     bool ok = false;

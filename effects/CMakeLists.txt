@@ -57,6 +57,9 @@ target_link_libraries(fxtruth_effects
 set_source_files_properties(motionblur/motion_blur_twin.cpp ao/ao_twin.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # The runtime compiler's default shader folder; `--shaders DIR` overrides it.
 target_compile_definitions(fxtruth_effects PRIVATE FXTRUTH_SHADER_DIR="${PROJECT_SOURCE_DIR}/shaders")
+# The Khronos validation layer watches debug builds by default; release runs go without it
+# unless $FXTRUTH_VULKAN_VALIDATION=1 (the release test preset sets it, so the tests keep it).
+target_compile_definitions(fxtruth_effects PRIVATE FXTRUTH_VALIDATION_BY_DEFAULT=$<IF:$<CONFIG:Debug>,1,0>)
 
 # Build-time check: glslangValidator compiles every shader, so a broken shader fails the build
 # (the SPIR-V it writes is only evidence: the run compiles from source, see GlslCompiler).

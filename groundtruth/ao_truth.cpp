@@ -33,7 +33,7 @@ AoTruth computeAoTruth(const RayScene& rays, const AoSettings& settings, AoRefer
                               reference == AoReference::HeightField));  // refused up front
   const Scene& scene = rays.scene();
   AoTruth truth;
-  const std::string sceneHash = cache ? sceneContentHash(scene) : std::string();
+  const std::string sceneHash = cache ? rays.contentHash() : std::string();
   if (cache) {
     std::vector<Image> loaded;
     for (std::size_t j = 0; j < settings.radii.size(); ++j) {

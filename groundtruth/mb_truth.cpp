@@ -59,7 +59,7 @@ MbTruth computeMbTruth(const RayScene& rays, const MbSettings& settings, const G
     truth.blurred = sharpFrameAsTruth(truth.sharp, scene);
     return truth;
   }
-  const std::string key = mbTruthKey(scene, settings);
+  const std::string key = mbTruthKeyOf(rays.contentHash(), settings);
   if (cache) {
     if (auto image = cache->load(key)) {
       truth.blurred = std::move(*image);

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/timer.h"
+#include "scenes/scene_hash.h"
 #include "scenes/scene_limits.h"
 
 namespace fxt {
@@ -63,6 +64,11 @@ void bounds(const Mesh& mesh, dvec3& lo, dvec3& hi) {
 }
 
 }  // namespace
+
+const std::string& RayScene::contentHash() const {
+  std::call_once(hashOnce_, [this] { contentHash_ = sceneContentHash(scene_); });
+  return contentHash_;
+}
 
 RayScene::RayScene(const Scene& scene, EmbreeDevice& device) : scene_(scene), device_(device) {
   // The last line before float32 Embree: the loaders checked this, but a scene made in code or a

@@ -5,8 +5,10 @@
 
 #include <embree3/rtcore.h>
 
+#include <mutex>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/sampling.h"
@@ -51,6 +53,9 @@ class RayScene {
     return motion_[static_cast<std::size_t>(instance)];
   }
   [[nodiscard]] const Scene& scene() const { return scene_; }
+  // sceneContentHash(scene()), made on first use and kept: it reads every vertex and texel, and
+  // each truth's cache key starts with it (the scene cannot change under its BVH).
+  [[nodiscard]] const std::string& contentHash() const;
   [[nodiscard]] RTCScene handle() const { return top_; }
   [[nodiscard]] float embreeTime(double frameTime) const;
   [[nodiscard]] double buildSeconds() const { return buildSeconds_; }
@@ -64,6 +69,8 @@ class RayScene {
   RTCScene top_ = nullptr;
   double buildSeconds_ = 0.0;
   bool native16_ = false;
+  mutable std::once_flag hashOnce_;
+  mutable std::string contentHash_;
 };
 
 // Up to 16 rays from one origin at one time (a point's AO directions) as Embree packets:

@@ -1,6 +1,7 @@
 #include "pipeline/effect_rows.h"
 
 #include <fmt/format.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <cmath>
@@ -122,10 +123,16 @@ ComputedRow computeAoRow(SweepSession& session, const SweepPlan& plan, const Row
   const AoEffectSettings& settings = *job.ao;
   Stopwatch shaderWatch;
   const AoEffect effect(*session.vulkan, *session.compiler, settings);
-  const auto timed = timedRuns(plan.timingRepeats, [&] { return effect.run(inputs); });
+  const auto timed = timedRuns(plan.timingRepeats, [&](bool timesOnly) { return effect.run(inputs, {.timesOnly = timesOnly}); });
   const Image candidate = aoEffectImage(effect, timed.run);
   times.shaderSeconds += shaderWatch.seconds();
 
+  // Nothing is timed past here: the twin, the stored output and the comparison (then the
+  // images it feeds) do not depend on each other, so they run side by side.
+  ResultRow stability;
+  tbb::task_group beside;
+  beside.run([&] { addAoStabilityColumns(stability, inputs, settings, timed.run); });
+  beside.run([&] { session.outputs.store(job.key, candidate); });
   Stopwatch metricWatch;
   const metrics::ComparisonConfig config =
       aoComparisonConfig(truth.gbuffer, truth.job.settings.replicates, session.options.images);
@@ -142,6 +149,8 @@ ComputedRow computeAoRow(SweepSession& session, const SweepPlan& plan, const Row
     }
   }
   times.metricSeconds += metricWatch.seconds();
+  writeImages(session, plan, job, candidate, result, truth.job.keys[job.radiusIndex], {aochannels::kVisibility});
+  beside.wait();
 
   ResultRow row;
   const Scene& scene = plan.scenes[job.scene].scene;
@@ -163,11 +172,9 @@ ComputedRow computeAoRow(SweepSession& session, const SweepPlan& plan, const Row
   row.set("gt.budget", static_cast<std::int64_t>(truth.job.budget));
   addAoTruthSettingColumns(row, truth.job.settings);
   addTruthImageColumns(row, truth.truth, aochannel::kStderr, aochannel::kSamples);
-  addAoStabilityColumns(row, inputs, settings, timed.run);
+  for (const auto& [name, cell] : stability.cells()) row.set(name, cell);
   addTruthHealthColumns(row, truth.truth, {aochannel::kVisibility}, {aochannel::kStderr}, aochannel::kSamples);
   session.versions.addTo(row);
-  writeImages(session, plan, job, candidate, result, truth.job.keys[job.radiusIndex], {aochannels::kVisibility});
-  session.outputs.store(job.key, candidate);
   return {std::move(row), candidate};
 }
 
@@ -177,15 +184,23 @@ ComputedRow computeMotionBlurRow(SweepSession& session, const SweepPlan& plan, c
   const MotionBlurSettings& settings = *job.motionBlur;
   Stopwatch shaderWatch;
   const MotionBlurEffect effect(*session.vulkan, *session.compiler, settings);
-  const auto timed = timedRuns(plan.timingRepeats, [&] { return effect.run(inputs); });
+  const auto timed = timedRuns(plan.timingRepeats, [&](bool timesOnly) { return effect.run(inputs, {.timesOnly = timesOnly}); });
   const Image candidate = motionBlurImage(effect, timed.run);
   times.shaderSeconds += shaderWatch.seconds();
 
+  // As for AO: what follows the timed runs runs side by side.
+  ResultRow stability;
+  tbb::task_group beside;
+  beside.run([&] { addMotionBlurStabilityColumns(stability, inputs, timed.run); });
+  beside.run([&] { session.outputs.store(job.key, candidate); });
   Stopwatch metricWatch;
   const metrics::ComparisonConfig config = motionBlurComparisonConfig(
       truth.sharp, truth.sharpFrame, truthJob.settings.replicates, session.options.images);
   const metrics::ComparisonResult result = metrics::compare(truth.blurred, candidate, config);
   times.metricSeconds += metricWatch.seconds();
+  writeImages(session, plan, job, candidate, result, truthJob.key,
+              {mbchannels::kColor[0], mbchannels::kColor[1], mbchannels::kColor[2]});
+  beside.wait();
 
   const Scene& scene = plan.scenes[job.scene].scene;
   const MotionBlurParams params = resolveMotionBlur(settings, inputs.width(), inputs.height());
@@ -203,14 +218,11 @@ ComputedRow computeMotionBlurRow(SweepSession& session, const SweepPlan& plan, c
   row.set("gt.budget", static_cast<std::int64_t>(truthJob.budget));
   addMbTruthSettingColumns(row, truthJob.settings, scene.shutter.exposure);
   addTruthImageColumns(row, truth.blurred, mbchannel::kStderr, mbchannel::kSamples);
-  addMotionBlurStabilityColumns(row, inputs, timed.run);
+  for (const auto& [name, cell] : stability.cells()) row.set(name, cell);
   addTruthHealthColumns(row, truth.blurred, {mbchannel::kColor[0], mbchannel::kColor[1], mbchannel::kColor[2]},
                         {mbchannel::kStderrChannel[0], mbchannel::kStderrChannel[1], mbchannel::kStderrChannel[2]},
                         mbchannel::kSamples);
   session.versions.addTo(row);
-  writeImages(session, plan, job, candidate, result, truthJob.key,
-              {mbchannels::kColor[0], mbchannels::kColor[1], mbchannels::kColor[2]});
-  session.outputs.store(job.key, candidate);
   return {std::move(row), candidate};
 }
 

@@ -53,23 +53,25 @@ TotalTime totalTime(std::span<const Run> runs) {
 
 template <typename Run>
 struct TimedRun {
-  Run run;  // the last run, its passTimes replaced by the per-pass medians
+  Run run;  // the warm-up run's output, its passTimes replaced by the timed runs' per-pass medians
   TotalTime total;
   int repeats = 0;
 };
 
-// One warm-up run, then `repeats` timed ones of `runOnce()`. Every run gives the same bits.
+// One warm-up run, `runOnce(false)`: the output, read back and checked. Then `repeats` timed
+// ones, `runOnce(true)`: the same passes on the same inputs (every run gives the same bits), of
+// which only the device times are read, so a row does not pay four read-backs and checks.
 template <typename RunOnce>
 auto timedRuns(int repeats, RunOnce&& runOnce) {
-  using Run = decltype(runOnce());
+  using Run = decltype(runOnce(false));
   FXT_CHECK(repeats >= 1);
-  (void)runOnce();
+  Run output = runOnce(false);
   std::vector<Run> runs;
-  for (int i = 0; i < repeats; ++i) runs.push_back(runOnce());
+  for (int i = 0; i < repeats; ++i) runs.push_back(runOnce(true));
   TimedRun<Run> out;
   out.total = totalTime<Run>(runs);
   const auto medians = medianPassTimes<Run>(runs);
-  out.run = std::move(runs.back());
+  out.run = std::move(output);
   out.run.passTimes = medians;
   out.repeats = repeats;
   return out;

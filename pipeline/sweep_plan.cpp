@@ -67,7 +67,8 @@ PlannedScene planScene(const std::string& source, const SweepSpec& spec, const S
   return p;
 }
 
-void planAo(SweepPlan& plan, std::size_t sceneIndex, const SweepSpec& spec, const Versions& versions) {
+void planAo(SweepPlan& plan, std::size_t sceneIndex, const std::string& sceneHash, const SweepSpec& spec,
+            const Versions& versions) {
   const Scene& scene = plan.scenes[sceneIndex].scene;
   struct Run {
     AoEffectSettings settings;
@@ -92,7 +93,6 @@ void planAo(SweepPlan& plan, std::size_t sceneIndex, const SweepSpec& spec, cons
   std::sort(radii.begin(), radii.end());
   radii.erase(std::unique(radii.begin(), radii.end()), radii.end());
 
-  const std::string sceneHash = sceneContentHash(scene);  // once: it reads every vertex and texel
   for (std::size_t b = 0; b < spec.aoTruths.size(); ++b) {
     AoTruthJob truth;
     truth.scene = sceneIndex;
@@ -125,14 +125,14 @@ void planAo(SweepPlan& plan, std::size_t sceneIndex, const SweepSpec& spec, cons
   }
 }
 
-void planMotionBlur(SweepPlan& plan, std::size_t sceneIndex, const SweepSpec& spec, const Versions& versions) {
+void planMotionBlur(SweepPlan& plan, std::size_t sceneIndex, const std::string& sceneHash, const SweepSpec& spec,
+                    const Versions& versions) {
   const Scene& scene = plan.scenes[sceneIndex].scene;
   std::vector<MotionBlurSettings> settings;
   for (std::size_t i = 0; i < spec.motionBlur.size(); ++i) {
     settings.push_back(motionBlurSettingsFrom(spec.motionBlur[i], fmt::format("motion_blur[{}]", i)));
   }
   const bool sharp = mbTruthIsSharpFrame(scene);
-  const std::string sceneHash = spec.mbTruths.empty() ? std::string() : sceneContentHash(scene);
   for (std::size_t b = 0; b < spec.mbTruths.size(); ++b) {
     MbTruthJob truth;
     truth.scene = sceneIndex;
@@ -169,8 +169,11 @@ SweepPlan buildPlan(const SweepSpec& spec, const Versions& versions, const Scene
   for (const auto& source : spec.scenes) plan.scenes.push_back(planScene(source, spec, sceneOptions));
   assignIds(plan.scenes);
   for (std::size_t i = 0; i < plan.scenes.size(); ++i) {
-    if (plan.scenes[i].ao) planAo(plan, i, spec, versions);
-    if (plan.scenes[i].motionBlur) planMotionBlur(plan, i, spec, versions);
+    if (!plan.scenes[i].ao && !plan.scenes[i].motionBlur) continue;
+    // Once per scene: it reads every vertex and texel.
+    const std::string sceneHash = sceneContentHash(plan.scenes[i].scene);
+    if (plan.scenes[i].ao) planAo(plan, i, sceneHash, spec, versions);
+    if (plan.scenes[i].motionBlur) planMotionBlur(plan, i, sceneHash, spec, versions);
   }
   return plan;
 }

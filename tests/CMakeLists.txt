@@ -47,7 +47,8 @@ fxtruth_test(effects_tests
           effects/ao_precision_test.cpp effects/ao_shade_cli_test.cpp effects/shader_edit_test.cpp
           effects/knob_table_test.cpp effects/motion_blur_oracle_test.cpp effects/ao_oracle_test.cpp
   LIBS fxtruth::effects fxtruth::groundtruth fxtruth::scenes TBB::tbb GTest::gmock)
-target_compile_definitions(effects_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>")
+target_compile_definitions(effects_tests PRIVATE FXTRUTH_BINARY="$<TARGET_FILE:fxtruth>"
+  FXTRUTH_VALIDATION_BY_DEFAULT=$<IF:$<CONFIG:Debug>,1,0>)  # as effects/ builds it
 add_dependencies(effects_tests fxtruth)
 
 # metrics: known answers first; the FLIP parity test runs NVIDIA's flip-evaluator from the
@@ -57,7 +58,7 @@ set(FXTRUTH_FLIP_PYTHON "${PROJECT_SOURCE_DIR}/build/pyenv/bin/python" CACHE FIL
 fxtruth_test(pipeline_tests
   SOURCES pipeline/result_table_test.cpp pipeline/sweep_test.cpp pipeline/sweep_plan_test.cpp
           pipeline/sweep_outputs_test.cpp pipeline/tolerances_test.cpp pipeline/row_store_test.cpp
-          pipeline/store_test.cpp
+          pipeline/store_test.cpp pipeline/pass_timing_test.cpp
           pipeline/key_coverage_test.cpp
   LIBS fxtruth::pipeline nlohmann_json::nlohmann_json GTest::gmock)
 # The tidy-tables check loads a run's tables in pandas (the same venv: tools/bootstrap.sh --tests).

@@ -126,6 +126,12 @@ AoEffectRun AoEffect::run(const AoEffectInputs& inputs, const AoRunOptions& opti
     timestamps.end(cb);
   }
 
+  FXT_CHECK_MSG(!(options.timesOnly && options.keepIntermediates), "a times-only run reads nothing back");
+  if (options.timesOnly) {
+    commands.submitAndWait(&timestamps);
+    result.passTimes = timestamps.results();
+    return result;
+  }
   // Every pass's output comes back to be checked, not only the result.
   const vk::Readback atlasBack = commands.download(atlas);
   const vk::Readback normalsBack = commands.download(normals);

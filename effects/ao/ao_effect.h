@@ -25,6 +25,9 @@ namespace fxt {
 
 struct AoRunOptions {
   bool keepIntermediates = false;  // also read back every pass's output
+  // Only the device times: nothing read back or checked (visibility and mask stay empty). For
+  // timing repeats of inputs whose output an earlier run gave.
+  bool timesOnly = false;
 };
 
 // What each pass wrote, read back from the device (parity tests compare them with the twin).

@@ -81,6 +81,12 @@ MotionBlurRun MotionBlurEffect::run(const MotionBlurInputs& inputs,
   reconstruction_.record(commands, color, packed, neighborMax, output, result.params);
   timestamps.end(commands.handle());
 
+  FXT_CHECK_MSG(!(options.timesOnly && options.keepIntermediates), "a times-only run reads nothing back");
+  if (options.timesOnly) {
+    commands.submitAndWait(&timestamps);
+    result.passTimes = timestamps.results();
+    return result;
+  }
   // Every pass's output comes back to be checked, not only the result.
   const vk::Readback outputBack = commands.download(output);
   const vk::Readback packedBack = commands.download(packed);

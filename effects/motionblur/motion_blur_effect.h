@@ -22,6 +22,9 @@ namespace fxt {
 
 struct MotionBlurRunOptions {
   bool keepIntermediates = false;  // also read back packed, tile max and neighbor max
+  // Only the device times: nothing read back or checked (the output stays empty). For timing
+  // repeats of inputs whose output an earlier run gave.
+  bool timesOnly = false;
 };
 
 // What each pass wrote, read back from the device (parity tests compare them with the twin).

@@ -53,6 +53,7 @@ class RootedIncluder : public glslang::TShader::Includer {
       if (!inside(root_, candidate) || !std::filesystem::is_regular_file(candidate)) continue;
       sources.push_back(candidate);
       auto text = std::make_unique<std::string>(readText(candidate));
+      texts.push_back(*text);
       auto* result = new IncludeResult(candidate.string(), text->data(), text->size(), text.get());
       text.release();  // owned by the result until releaseInclude
       return result;
@@ -84,6 +85,7 @@ class RootedIncluder : public glslang::TShader::Includer {
   }
 
   std::vector<std::filesystem::path> sources;
+  std::vector<std::string> texts;  // what each of `sources` held when it was read
 
  private:
   IncludeResult* fail(std::string message) {
@@ -146,6 +148,7 @@ CompiledShader GlslCompiler::compile(const std::filesystem::path& relativePath,
 
   std::string preamble;
   for (const auto& d : defines) preamble += fmt::format("#define {} {}\n", d.name, d.value);
+  if (std::optional<CompiledShader> known = memo_->find(path, preamble, source)) return *std::move(known);
 
   const Watchdog watchdog(timeout_, fmt::format("glslang compiling shader {}", name));
   glslang::TShader shader(EShLangCompute);
@@ -178,7 +181,31 @@ CompiledShader GlslCompiler::compile(const std::filesystem::path& relativePath,
   }
   out.sources.push_back(path);
   out.sources.insert(out.sources.end(), includer.sources.begin(), includer.sources.end());
+  std::vector<std::string> texts{source};
+  texts.insert(texts.end(), includer.texts.begin(), includer.texts.end());
+  memo_->add(preamble, std::move(texts), out);
   return out;
+}
+
+std::optional<CompiledShader> GlslCompiler::Memo::find(const std::filesystem::path& path, const std::string& preamble,
+                                                       const std::string& source) const {
+  const std::lock_guard lock(mutex_);
+  for (const Entry& e : entries_) {
+    if (e.shader.sources.front() != path || e.preamble != preamble || e.texts.front() != source) continue;
+    // Every file it included must still read the same: a test (or an editor) may change one.
+    bool same = true;
+    for (std::size_t i = 1; i < e.texts.size() && same; ++i) {
+      std::error_code ec;
+      same = std::filesystem::is_regular_file(e.shader.sources[i], ec) && readText(e.shader.sources[i]) == e.texts[i];
+    }
+    if (same) return e.shader;
+  }
+  return std::nullopt;
+}
+
+void GlslCompiler::Memo::add(std::string preamble, std::vector<std::string> texts, const CompiledShader& shader) {
+  const std::lock_guard lock(mutex_);
+  entries_.push_back({std::move(preamble), std::move(texts), shader});
 }
 
 }  // namespace fxt::vk

@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,12 +40,32 @@ class GlslCompiler {
   // Compiles the compute shader at `relativePath` under the root (e.g.
   // "motionblur/tile_max.comp") for Vulkan 1.3, with `defines` before its first line. Throws
   // fxt::Error whose message has one "path:line: error: ..." line per glslang diagnostic.
+  // A shader compiled before with the same defines, from files that still read the same, is
+  // not compiled again (a sweep builds the same passes for every row).
   [[nodiscard]] CompiledShader compile(const std::filesystem::path& relativePath,
                                        const std::vector<ShaderDefine>& defines = {}) const;
 
  private:
+  // What this compiler made, with the text of every file each one read.
+  class Memo {
+   public:
+    [[nodiscard]] std::optional<CompiledShader> find(const std::filesystem::path& path, const std::string& preamble,
+                                                     const std::string& source) const;
+    void add(std::string preamble, std::vector<std::string> texts, const CompiledShader& shader);
+
+   private:
+    struct Entry {
+      std::string preamble;
+      std::vector<std::string> texts;  // texts[i] was read from shader.sources[i]
+      CompiledShader shader;
+    };
+    mutable std::mutex mutex_;
+    std::vector<Entry> entries_;
+  };
+
   std::filesystem::path root_;
   std::chrono::duration<double> timeout_;
+  std::shared_ptr<Memo> memo_ = std::make_shared<Memo>();
 };
 
 }  // namespace fxt::vk

@@ -37,11 +37,9 @@ bool validationWanted(Validation v) {
   if (const char* env = std::getenv("FXTRUTH_VULKAN_VALIDATION"); env && *env) {
     return std::string_view(env) != "0";
   }
-#ifdef NDEBUG
-  return false;
-#else
-  return true;
-#endif
+  // On in debug builds. Not tied to NDEBUG: the release preset keeps assert() on, and the
+  // layer cost a release run a tenth of its time (the test preset turns it on instead).
+  return FXTRUTH_VALIDATION_BY_DEFAULT != 0;
 }
 
 VKAPI_ATTR VkBool32 VKAPI_CALL onValidationMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,

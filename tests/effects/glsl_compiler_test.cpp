@@ -62,6 +62,32 @@ TEST(GlslCompiler, IncludesResolveInsideTheShaderFolder) {
   EXPECT_NO_THROW((void)compiler.compile("other/main.comp"));
 }
 
+// A compile it made before comes back without glslang, but only while every file it read still
+// reads the same: an edited include or main file, or other defines, compile again.
+TEST(GlslCompiler, RemembersACompileUntilAFileItReadChanges) {
+  testing::TempDir dir;
+  dir.write("fx/main.comp", kMain);
+  dir.write("fx/lib/value.glsl", "#define VALUE 2.0\n");
+  const GlslCompiler compiler(dir.path());
+  const CompiledShader first = compiler.compile("fx/main.comp");
+  const CompiledShader again = compiler.compile("fx/main.comp");
+  EXPECT_EQ(again.spirv, first.spirv);
+  EXPECT_EQ(again.sources, first.sources);
+
+  dir.write("fx/lib/value.glsl", "#define VALUE 5.0\n");  // same length, other value
+  const CompiledShader edited = compiler.compile("fx/main.comp");
+  EXPECT_NE(edited.spirv, first.spirv) << "an edited include must compile again";
+
+  dir.write("fx/lib/value.glsl", "#define VALUE 2.0\n");
+  EXPECT_EQ(compiler.compile("fx/main.comp").spirv, first.spirv);
+
+  dir.write("fx/main.comp", std::string(kMain).replace(std::string(kMain).find("VALUE;"), 6, "VALUE + 1.0;"));
+  EXPECT_NE(compiler.compile("fx/main.comp").spirv, first.spirv) << "an edited main file must compile again";
+
+  std::filesystem::remove(dir / "fx/lib/value.glsl");
+  EXPECT_THAT(compileError(compiler, "fx/main.comp"), HasSubstr("value.glsl")) << "a removed include is an error again";
+}
+
 TEST(GlslCompiler, AnIncludeOutsideTheFolderIsRefused) {
   testing::TempDir dir;
   dir.write("outside.glsl", "#define VALUE 1.0\n");

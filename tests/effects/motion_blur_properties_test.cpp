@@ -291,6 +291,14 @@ TEST(MotionBlurProperties, RunsRepeatBitForBit) {
   ASSERT_EQ(a.output.texels.size(), b.output.texels.size());
   EXPECT_EQ(0, std::memcmp(a.output.texels.data(), b.output.texels.data(),
                            a.output.texels.size() * sizeof(glm::vec4)));
+  // A times-only run (the sweep's timing repeats) runs the same passes and reads nothing back.
+  const MotionBlurRun timed = effect.run(fast, {.timesOnly = true});
+  ASSERT_EQ(timed.passTimes.size(), a.passTimes.size());
+  for (std::size_t i = 0; i < timed.passTimes.size(); ++i) {
+    EXPECT_EQ(timed.passTimes[i].pass, a.passTimes[i].pass);
+    EXPECT_GT(timed.passTimes[i].nanoseconds, 0.0) << timed.passTimes[i].pass;
+  }
+  EXPECT_TRUE(timed.output.texels.empty());
   // The twin does not depend on its thread count either.
   const auto oneThread = [&] {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);

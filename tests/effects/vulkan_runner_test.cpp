@@ -369,6 +369,21 @@ TEST(VulkanRunner, PipelineCacheSavesAreAtomic) {
 
 // The Khronos validation layer watches a full run of the motion blur (bootstrap installs
 // vulkan-validationlayers); any error it reports fails the test.
+// The layer watches debug builds by default and release ones only when asked: it cost the main
+// job a tenth of its time. (The release test preset asks, so the tests keep it.)
+TEST(VulkanContext, ValidationByDefaultInDebugBuildsOrWhenTheEnvironmentAsks) {
+  VulkanOptions options;
+  options.pipelineCacheDir.clear();
+  // The layer is installed (tools/bootstrap.sh: vulkan-validationlayers; the test below needs it).
+  ::unsetenv("FXTRUTH_VULKAN_VALIDATION");
+  EXPECT_EQ(VulkanContext(options).validationEnabled(), FXTRUTH_VALIDATION_BY_DEFAULT != 0);
+  ::setenv("FXTRUTH_VULKAN_VALIDATION", "1", 1);
+  EXPECT_TRUE(VulkanContext(options).validationEnabled());
+  ::setenv("FXTRUTH_VULKAN_VALIDATION", "0", 1);
+  EXPECT_FALSE(VulkanContext(options).validationEnabled());
+  ::unsetenv("FXTRUTH_VULKAN_VALIDATION");
+}
+
 TEST(VulkanRunner, MotionBlurRunsCleanUnderValidation) {
   VulkanOptions options;
   options.validation = Validation::On;

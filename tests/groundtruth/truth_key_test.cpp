@@ -15,6 +15,7 @@
 #include "groundtruth/embree_device.h"
 #include "groundtruth/gt_cache.h"
 #include "groundtruth/mb_truth.h"
+#include "scenes/scene_hash.h"
 #include "scenes/scene_library.h"
 #include "support/temp_dir.h"
 
@@ -177,6 +178,7 @@ TEST(TruthKeys, EachRadiusGoesThroughTheCacheAsItsOwnImage) {
   scene.resolution = {16, 9};
   EmbreeDevice device;
   RayScene rays(scene, device);
+  EXPECT_EQ(rays.contentHash(), sceneContentHash(scene)) << "the truths key on the hash the RayScene keeps";
   AoSettings s;
   s.radii = {0.25, 1.0, 4.0};
   s.maxSamples = 64;

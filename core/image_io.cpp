@@ -237,6 +237,9 @@ void writePng(const Image& image, const std::vector<std::string>& channels, cons
   };
   OIIO::ImageSpec spec(image.width(), image.height(), 3, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", "sRGB");
+  // Previews: zlib's fastest level writes them in about half the time of its default (6), for
+  // files some 20% larger; a run writes several per row.
+  spec.attribute("png:compressionLevel", 1);
   const std::size_t width = static_cast<std::size_t>(image.width());
   writeWithOiio(path, spec, 1, [&](int y0, int y1, void* strip) {
     auto* out = static_cast<std::uint8_t*>(strip);

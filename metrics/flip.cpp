@@ -6,6 +6,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
+#include <deque>
+#include <memory>
+#include <mutex>
 
 #include "core/error.h"
 #include "core/math.h"
@@ -151,24 +155,27 @@ double remapColorDifference(double distance, double cmax) {
   return kPt + (e - knee) / (cmax - knee) * (1.0 - kPt);
 }
 
-std::vector<float> colorDifference(const OpponentImage& ref, const OpponentImage& test, int w,
-                                   int h, double ppd) {
+std::array<CsfFilter, 3> csfFilters(double ppd) {
   const int radius =
       static_cast<int>(std::ceil(3.0 * std::sqrt(kCsfLargestB / (2.0 * kPi * kPi)) * ppd));
-  const std::array<CsfFilter, 3> filters{csfFilter(kCsfAchromatic, ppd, radius),
-                                         csfFilter(kCsfRedGreen, ppd, radius),
-                                         csfFilter(kCsfBlueYellow, ppd, radius)};
-  std::array<std::vector<float>, 3> r, t;
-  for (std::size_t c = 0; c < 3; ++c) {
-    r[c] = applyCsf(ref.ycxcz[c], w, h, filters[c]);
-    t[c] = applyCsf(test.ycxcz[c], w, h, filters[c]);
-  }
+  return {csfFilter(kCsfAchromatic, ppd, radius), csfFilter(kCsfRedGreen, ppd, radius),
+          csfFilter(kCsfBlueYellow, ppd, radius)};
+}
+
+// Stage 2 up to the distance: each pixel's filtered colour as Hunt-adjusted CIELAB.
+std::vector<dvec3> filteredLab(const OpponentImage& image, int w, int h, const std::array<CsfFilter, 3>& filters) {
+  std::array<std::vector<float>, 3> f;
+  for (std::size_t c = 0; c < 3; ++c) f[c] = applyCsf(image.ycxcz[c], w, h, filters[c]);
+  std::vector<dvec3> lab(f[0].size());
+  forEachPixel(lab.size(), [&](std::size_t i) { lab[i] = huntAdjustedLab({f[0][i], f[1][i], f[2][i]}); });
+  return lab;
+}
+
+std::vector<float> colorDifference(const std::vector<dvec3>& ref, const std::vector<dvec3>& test) {
   const double cmax = colorMax();
-  std::vector<float> out(r[0].size());
+  std::vector<float> out(ref.size());
   forEachPixel(out.size(), [&](std::size_t i) {
-    const dvec3 a = huntAdjustedLab({r[0][i], r[1][i], r[2][i]});
-    const dvec3 b = huntAdjustedLab({t[0][i], t[1][i], t[2][i]});
-    out[i] = static_cast<float>(remapColorDifference(hyab(a, b), cmax));
+    out[i] = static_cast<float>(remapColorDifference(hyab(ref[i], test[i]), cmax));
   });
   return out;
 }
@@ -221,21 +228,99 @@ std::vector<float> featureMagnitude(const std::vector<float>& a, int w, int h,
   return out;
 }
 
-std::vector<float> featureDifference(const OpponentImage& ref, const OpponentImage& test, int w,
-                                     int h, double ppd) {
-  const FeatureKernels k = featureKernels(ppd);
-  const auto edgeR = featureMagnitude(ref.achromatic, w, h, k.edge, k.gaussian);
-  const auto edgeT = featureMagnitude(test.achromatic, w, h, k.edge, k.gaussian);
-  const auto pointR = featureMagnitude(ref.achromatic, w, h, k.point, k.gaussian);
-  const auto pointT = featureMagnitude(test.achromatic, w, h, k.point, k.gaussian);
-  std::vector<float> out(edgeR.size());
+// Stage 3's magnitudes of one image: edges and points of its achromatic channel.
+struct Features {
+  std::vector<float> edge, point;
+};
+
+Features features(const OpponentImage& image, int w, int h, const FeatureKernels& k) {
+  return {featureMagnitude(image.achromatic, w, h, k.edge, k.gaussian),
+          featureMagnitude(image.achromatic, w, h, k.point, k.gaussian)};
+}
+
+std::vector<float> featureDifference(const Features& ref, const Features& test) {
+  std::vector<float> out(ref.edge.size());
   forEachPixel(out.size(), [&](std::size_t i) {
-    const double edge = std::abs(static_cast<double>(edgeR[i]) - edgeT[i]);
-    const double point = std::abs(static_cast<double>(pointR[i]) - pointT[i]);
+    const double edge = std::abs(static_cast<double>(ref.edge[i]) - test.edge[i]);
+    const double point = std::abs(static_cast<double>(ref.point[i]) - test.point[i]);
     // Each magnitude is at most sqrt(2) (two unit components): 1/sqrt(2) maps into [0, 1].
     out[i] = static_cast<float>(std::pow(std::max(edge, point) / std::sqrt(2.0), kQf));
   });
   return out;
+}
+
+// What FLIP derives from one image alone. A sweep compares every setting of a scene with the
+// same truth, so the reference's half is remembered (ReferenceMemo) rather than made per row.
+struct ImageStages {
+  std::vector<dvec3> lab;
+  Features features;
+};
+
+ImageStages imageStages(const ChannelSet& set, const FlipSettings& settings) {
+  const OpponentImage o = toOpponent(set, settings.encoding);
+  return {filteredLab(o, set.width, set.height, csfFilters(settings.pixelsPerDegree)),
+          features(o, set.width, set.height, featureKernels(settings.pixelsPerDegree))};
+}
+
+// The last references' stages, found by their exact values (not a hash: two images that
+// differ anywhere are two entries), within a byte budget so that large images do not pile up.
+class ReferenceMemo {
+ public:
+  std::shared_ptr<const ImageStages> stages(const ChannelSet& set, const FlipSettings& settings) {
+    Key key{set.width, set.height, settings.pixelsPerDegree, settings.encoding, {}};
+    for (const auto& plane : set.planes) key.values.insert(key.values.end(), plane.begin(), plane.end());
+    if (key.values.size() != set.channelCount() * set.pixelCount()) return compute(set, settings);
+    {
+      const std::lock_guard lock(mutex_);
+      for (const Entry& e : entries_) {
+        if (e.key == key) return e.stages;
+      }
+    }
+    auto made = compute(set, settings);
+    const std::size_t bytes = key.values.size() * sizeof(float) + made->lab.size() * sizeof(dvec3) +
+                              2 * made->features.edge.size() * sizeof(float);
+    if (bytes > kBudgetBytes / 2) return made;  // too big to keep
+    const std::lock_guard lock(mutex_);
+    entries_.push_front({std::move(key), made, bytes});
+    used_ += bytes;
+    while (used_ > kBudgetBytes) {
+      used_ -= entries_.back().bytes;
+      entries_.pop_back();
+    }
+    return made;
+  }
+
+ private:
+  static constexpr std::size_t kBudgetBytes = std::size_t{64} << 20;
+  struct Key {
+    int width, height;
+    double ppd;
+    ColorEncoding encoding;
+    std::vector<float> values;
+    bool operator==(const Key& o) const {
+      // Bit patterns, not ==: the values are finite here (checked before), and -0 vs +0 or
+      // two NaN payloads must not meet as one.
+      return width == o.width && height == o.height && ppd == o.ppd && encoding == o.encoding &&
+             values.size() == o.values.size() &&
+             std::memcmp(values.data(), o.values.data(), values.size() * sizeof(float)) == 0;
+    }
+  };
+  struct Entry {
+    Key key;
+    std::shared_ptr<const ImageStages> stages;
+    std::size_t bytes;
+  };
+  static std::shared_ptr<const ImageStages> compute(const ChannelSet& set, const FlipSettings& settings) {
+    return std::make_shared<const ImageStages>(imageStages(set, settings));
+  }
+  std::mutex mutex_;
+  std::deque<Entry> entries_;
+  std::size_t used_ = 0;
+};
+
+ReferenceMemo& referenceMemo() {
+  static ReferenceMemo memo;
+  return memo;
 }
 
 }  // namespace
@@ -262,15 +347,14 @@ FlipResult flip(const ChannelSet& reference, const ChannelSet& test, const FlipS
   requireFiniteInside(reference, all, "reference");
   requireFiniteInside(test, all, "test");
 
-  const int w = reference.width, h = reference.height;
-  const OpponentImage r = toOpponent(reference, settings.encoding);
-  const OpponentImage t = toOpponent(test, settings.encoding);
+  const std::shared_ptr<const ImageStages> r = referenceMemo().stages(reference, settings);
+  const ImageStages t = imageStages(test, settings);
 
   FlipResult out;
-  out.width = w;
-  out.height = h;
-  out.colorDifference = colorDifference(r, t, w, h, ppd);
-  out.featureDifference = featureDifference(r, t, w, h, ppd);
+  out.width = reference.width;
+  out.height = reference.height;
+  out.colorDifference = colorDifference(r->lab, t.lab);
+  out.featureDifference = featureDifference(r->features, t.features);
   out.map.resize(out.colorDifference.size());
   forEachPixel(out.map.size(), [&](std::size_t i) {
     // Stage 4: features sharpen the colour error (an exponent below 1 raises it).

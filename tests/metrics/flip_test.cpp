@@ -82,6 +82,39 @@ TEST(Flip, IsSymmetricAndInTheUnitInterval) {
   EXPECT_GT(ab.mean, 0.05);
 }
 
+// A sweep scores every setting against the same truth, so the reference's stages are
+// remembered: a remembered reference gives the bits a fresh one does (symmetry checks it, as
+// the roles swap), and a reference that differs in one pixel is never taken for it.
+TEST(Flip, ARememberedReferenceGivesTheSameBitsAsAFreshOne) {
+  const Image a = scene(4), b = scene(5);
+  const FlipResult ba = run(b, a);        // b's stages made
+  const FlipResult ab = run(a, b);        // a's made
+  const FlipResult abAgain = run(a, b);   // a's remembered
+  ASSERT_EQ(ab.map.size(), ba.map.size());
+  for (std::size_t i = 0; i < ab.map.size(); ++i) {
+    ASSERT_EQ(ab.map[i], ba.map[i]) << i;
+    ASSERT_EQ(abAgain.map[i], ab.map[i]) << i;
+    ASSERT_EQ(abAgain.colorDifference[i], ab.colorDifference[i]) << i;
+    ASSERT_EQ(abAgain.featureDifference[i], ab.featureDifference[i]) << i;
+  }
+  Image a2 = a;
+  const std::size_t changed = a2.index(20, 12);
+  a2.channel("G")[changed] = a.channel("G")[changed] > 0.5f ? 0.1f : 0.9f;
+  const FlipResult a2b = run(a2, b), ba2 = run(b, a2);
+  EXPECT_NE(a2b.map[changed], ab.map[changed]) << "the one-pixel change must be seen";
+  for (std::size_t i = 0; i < a2b.map.size(); ++i) ASSERT_EQ(a2b.map[i], ba2.map[i]) << i;
+  // Another viewing distance is another entry, too.
+  FlipSettings far;
+  far.pixelsPerDegree = 2.0 * FlipSettings{}.pixelsPerDegree;
+  const FlipResult abFar = run(a, b, far), baFar = run(b, a, far);
+  bool differs = false;
+  for (std::size_t i = 0; i < abFar.map.size(); ++i) {
+    ASSERT_EQ(abFar.map[i], baFar.map[i]) << i;
+    differs = differs || abFar.map[i] != ab.map[i];
+  }
+  EXPECT_TRUE(differs);
+}
+
 TEST(Flip, GreyIsRgbWithEqualChannels) {
   Rng rng(4);
   Image grey(32, 24);

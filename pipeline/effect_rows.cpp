@@ -17,6 +17,7 @@
 #include "groundtruth/gbuffer.h"
 #include "metrics/ao_decomposition.h"
 #include "pipeline/heatmap_png.h"
+#include "pipeline/pass_timing.h"
 #include "pipeline/row_columns.h"
 #include "pipeline/stability_columns.h"
 
@@ -74,17 +75,21 @@ metrics::ComparisonConfig motionBlurComparisonConfig(const Image& sharp, bool sh
 
 namespace {
 
-// The row's output and error maps as EXR (the error map's header names the row: scene,
-// setting, truth, versions), and PNG previews beside them: the output as the effect shows it,
-// and |error| as a magma heatmap (pipeline/heatmap_png.h).
-void writeImages(const SweepSession& session, const SweepPlan& plan, const RowJob& row, const Image& candidate,
-                 const metrics::ComparisonResult& result, const std::string& truthKey,
-                 const std::vector<std::string>& shown) {
+// The row's output as EXR and as a PNG preview as the effect shows it.
+void writeOutputImages(const SweepSession& session, const SweepPlan& plan, const RowJob& row, const Image& candidate,
+                       const std::vector<std::string>& shown) {
   if (!session.options.images) return;
   const fs::path stem = session.options.output / "images" / rowImageStem(plan, row);
   writeExr(candidate, stem.string() + ".exr");
   writePng(candidate, shown, stem.string() + ".png");
-  if (!result.errorMaps) return;
+}
+
+// The row's error maps as EXR, its header naming the row (scene, setting, truth, versions), and
+// |error| as a magma heatmap PNG (pipeline/heatmap_png.h).
+void writeErrorImages(const SweepSession& session, const SweepPlan& plan, const RowJob& row,
+                      const metrics::ComparisonResult& result, const std::string& truthKey) {
+  if (!session.options.images || !result.errorMaps) return;
+  const fs::path stem = session.options.output / "images" / rowImageStem(plan, row);
   Image errors = *result.errorMaps;
   auto& meta = errors.metadata();
   const PlannedScene& scene = plan.scenes[row.scene];
@@ -118,21 +123,54 @@ void writeImages(const SweepSession& session, const SweepPlan& plan, const RowJo
 
 }  // namespace
 
-ComputedRow computeAoRow(SweepSession& session, const SweepPlan& plan, const RowJob& job,
-                       const AoRowTruth& truth, const AoEffectInputs& inputs, RowTimes& times) {
+namespace {
+ComputedRow finishAoRow(SweepSession& session, const SweepPlan& plan, const RowJob& job, const AoRowTruth& truth,
+                        const AoEffectInputs& inputs, const TimedRun<AoEffectRun>& timed, const Image& candidate,
+                        RowTimes& times);
+ComputedRow finishMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& job, const MbTruth& truth,
+                                const MbTruthJob& truthJob, const MotionBlurInputs& inputs,
+                                const TimedRun<MotionBlurRun>& timed, const Image& candidate, RowTimes& times);
+}  // namespace
+
+RowFinish shadeAoRow(SweepSession& session, const SweepPlan& plan, const RowJob& job, const AoRowTruth& truth,
+                     const AoEffectInputs& inputs, RowTimes& times, const std::function<void()>& beforeTiming) {
   const AoEffectSettings& settings = *job.ao;
   Stopwatch shaderWatch;
-  const AoEffect effect(*session.vulkan, *session.compiler, settings);
-  const auto timed = timedRuns(plan.timingRepeats, [&](bool timesOnly) { return effect.run(inputs, {.timesOnly = timesOnly}); });
-  const Image candidate = aoEffectImage(effect, timed.run);
-  times.shaderSeconds += shaderWatch.seconds();
+  double waited = 0.0;
+  auto shaded = std::make_shared<TimedRun<AoEffectRun>>();
+  Image candidate;
+  {
+    const AoEffect effect(*session.vulkan, *session.compiler, settings);
+    *shaded = timedRuns(
+        plan.timingRepeats, [&](bool timesOnly) { return effect.run(inputs, {.timesOnly = timesOnly}); },
+        [&] {
+          Stopwatch wait;
+          beforeTiming();
+          waited = wait.seconds();
+        });
+    candidate = aoEffectImage(effect, shaded->run);
+  }
+  times.shaderSeconds += shaderWatch.seconds() - waited;
+  return [&session, &plan, &job, truth, &inputs, shaded, candidate = std::move(candidate)](RowTimes& finishing) {
+    return finishAoRow(session, plan, job, truth, inputs, *shaded, candidate, finishing);
+  };
+}
 
+namespace {
+
+ComputedRow finishAoRow(SweepSession& session, const SweepPlan& plan, const RowJob& job, const AoRowTruth& truth,
+                        const AoEffectInputs& inputs, const TimedRun<AoEffectRun>& timed, const Image& candidate,
+                        RowTimes& times) {
+  const AoEffectSettings& settings = *job.ao;
   // Nothing is timed past here: the twin, the stored output and the comparison (then the
   // images it feeds) do not depend on each other, so they run side by side.
   ResultRow stability;
   tbb::task_group beside;
   beside.run([&] { addAoStabilityColumns(stability, inputs, settings, timed.run); });
-  beside.run([&] { session.outputs.store(job.key, candidate); });
+  beside.run([&] {
+    session.outputs.store(job.key, candidate);
+    writeOutputImages(session, plan, job, candidate, {aochannels::kVisibility});
+  });
   Stopwatch metricWatch;
   const metrics::ComparisonConfig config =
       aoComparisonConfig(truth.gbuffer, truth.job.settings.replicates, session.options.images);
@@ -149,7 +187,7 @@ ComputedRow computeAoRow(SweepSession& session, const SweepPlan& plan, const Row
     }
   }
   times.metricSeconds += metricWatch.seconds();
-  writeImages(session, plan, job, candidate, result, truth.job.keys[job.radiusIndex], {aochannels::kVisibility});
+  writeErrorImages(session, plan, job, result, truth.job.keys[job.radiusIndex]);
   beside.wait();
 
   ResultRow row;
@@ -178,28 +216,53 @@ ComputedRow computeAoRow(SweepSession& session, const SweepPlan& plan, const Row
   return {std::move(row), candidate};
 }
 
-ComputedRow computeMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& job,
-                               const MbTruth& truth, const MbTruthJob& truthJob,
-                               const MotionBlurInputs& inputs, RowTimes& times) {
+}  // namespace
+
+RowFinish shadeMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& job, const MbTruth& truth,
+                             const MbTruthJob& truthJob, const MotionBlurInputs& inputs, RowTimes& times,
+                             const std::function<void()>& beforeTiming) {
   const MotionBlurSettings& settings = *job.motionBlur;
   Stopwatch shaderWatch;
-  const MotionBlurEffect effect(*session.vulkan, *session.compiler, settings);
-  const auto timed = timedRuns(plan.timingRepeats, [&](bool timesOnly) { return effect.run(inputs, {.timesOnly = timesOnly}); });
-  const Image candidate = motionBlurImage(effect, timed.run);
-  times.shaderSeconds += shaderWatch.seconds();
+  double waited = 0.0;
+  auto shaded = std::make_shared<TimedRun<MotionBlurRun>>();
+  Image candidate;
+  {
+    const MotionBlurEffect effect(*session.vulkan, *session.compiler, settings);
+    *shaded = timedRuns(
+        plan.timingRepeats, [&](bool timesOnly) { return effect.run(inputs, {.timesOnly = timesOnly}); },
+        [&] {
+          Stopwatch wait;
+          beforeTiming();
+          waited = wait.seconds();
+        });
+    candidate = motionBlurImage(effect, shaded->run);
+  }
+  times.shaderSeconds += shaderWatch.seconds() - waited;
+  return [&session, &plan, &job, &truth, &truthJob, &inputs, shaded, candidate = std::move(candidate)](RowTimes& finishing) {
+    return finishMotionBlurRow(session, plan, job, truth, truthJob, inputs, *shaded, candidate, finishing);
+  };
+}
 
+namespace {
+
+ComputedRow finishMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& job, const MbTruth& truth,
+                                const MbTruthJob& truthJob, const MotionBlurInputs& inputs,
+                                const TimedRun<MotionBlurRun>& timed, const Image& candidate, RowTimes& times) {
+  const MotionBlurSettings& settings = *job.motionBlur;
   // As for AO: what follows the timed runs runs side by side.
   ResultRow stability;
   tbb::task_group beside;
   beside.run([&] { addMotionBlurStabilityColumns(stability, inputs, timed.run); });
-  beside.run([&] { session.outputs.store(job.key, candidate); });
+  beside.run([&] {
+    session.outputs.store(job.key, candidate);
+    writeOutputImages(session, plan, job, candidate, {mbchannels::kColor[0], mbchannels::kColor[1], mbchannels::kColor[2]});
+  });
   Stopwatch metricWatch;
   const metrics::ComparisonConfig config = motionBlurComparisonConfig(
       truth.sharp, truth.sharpFrame, truthJob.settings.replicates, session.options.images);
   const metrics::ComparisonResult result = metrics::compare(truth.blurred, candidate, config);
   times.metricSeconds += metricWatch.seconds();
-  writeImages(session, plan, job, candidate, result, truthJob.key,
-              {mbchannels::kColor[0], mbchannels::kColor[1], mbchannels::kColor[2]});
+  writeErrorImages(session, plan, job, result, truthJob.key);
   beside.wait();
 
   const Scene& scene = plan.scenes[job.scene].scene;
@@ -225,5 +288,7 @@ ComputedRow computeMotionBlurRow(SweepSession& session, const SweepPlan& plan, c
   session.versions.addTo(row);
   return {std::move(row), candidate};
 }
+
+}  // namespace
 
 }  // namespace fxt

@@ -1,8 +1,12 @@
-// One row job run now: the shader at its setting (a warm-up, then the plan's timing repeats),
-// compared with its truth over the masks; the row's setting, metric, timing and truth columns.
-// The runner adds the identity columns (sweep_runner.cpp), stored rows or fresh ones alike.
+// One row job run now, in two steps. Shading: the effect built, its output run (read back and
+// checked), then the plan's timing repeats. Finishing: the output compared with its truth over
+// the masks, the float-vs-double twin, the stored output and images, and the row's setting,
+// metric, timing and truth columns. The runner finishes one row while it builds and runs the
+// next one's output, never during timed runs (sweep_runner.cpp), and adds the identity
+// columns, stored rows or fresh ones alike.
 #pragma once
 
+#include <functional>
 #include <optional>
 
 #include "core/image.h"
@@ -34,12 +38,19 @@ struct ComputedRow {
   Image candidate;  // the shader's output (also kept in the session's output store)
 };
 
-ComputedRow computeAoRow(SweepSession& session, const SweepPlan& plan, const RowJob& row,
-                         const AoRowTruth& truth, const AoEffectInputs& inputs, RowTimes& times);
+// What is left of a row once it is shaded; it reads the truth, the inputs, the plan and the
+// session it was shaded with, which must outlive it. It may run on another thread.
+using RowFinish = std::function<ComputedRow(RowTimes&)>;
 
-ComputedRow computeMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& row,
-                                 const MbTruth& truth, const MbTruthJob& job,
-                                 const MotionBlurInputs& inputs, RowTimes& times);
+// Shades the row now: `beforeTiming()` runs after the output run and before the timed runs
+// (the runner finishes the previous row there). Adds the shading's wall time, less that call,
+// to `times`.
+RowFinish shadeAoRow(SweepSession& session, const SweepPlan& plan, const RowJob& row, const AoRowTruth& truth,
+                     const AoEffectInputs& inputs, RowTimes& times, const std::function<void()>& beforeTiming);
+
+RowFinish shadeMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& row, const MbTruth& truth,
+                             const MbTruthJob& job, const MotionBlurInputs& inputs, RowTimes& times,
+                             const std::function<void()>& beforeTiming);
 
 // all, edges, moving, static (sky is left out by each comparison's valid mask).
 std::vector<metrics::Mask> imageMasks(const Image& gbuffer);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -61,11 +62,13 @@ struct TimedRun {
 // One warm-up run, `runOnce(false)`: the output, read back and checked. Then `repeats` timed
 // ones, `runOnce(true)`: the same passes on the same inputs (every run gives the same bits), of
 // which only the device times are read, so a row does not pay four read-backs and checks.
-template <typename RunOnce>
-auto timedRuns(int repeats, RunOnce&& runOnce) {
+// `beforeTiming()` runs between the two: whatever it waits for must not overlap the timing.
+template <typename RunOnce, typename BeforeTiming>
+auto timedRuns(int repeats, RunOnce&& runOnce, BeforeTiming&& beforeTiming) {
   using Run = decltype(runOnce(false));
   FXT_CHECK(repeats >= 1);
   Run output = runOnce(false);
+  beforeTiming();
   std::vector<Run> runs;
   for (int i = 0; i < repeats; ++i) runs.push_back(runOnce(true));
   TimedRun<Run> out;
@@ -75,6 +78,11 @@ auto timedRuns(int repeats, RunOnce&& runOnce) {
   out.run.passTimes = medians;
   out.repeats = repeats;
   return out;
+}
+
+template <typename RunOnce>
+auto timedRuns(int repeats, RunOnce&& runOnce) {
+  return timedRuns(repeats, std::forward<RunOnce>(runOnce), [] {});
 }
 
 }  // namespace fxt

@@ -4,6 +4,8 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <functional>
+#include <future>
 #include <optional>
 
 #include "core/error.h"
@@ -79,7 +81,10 @@ class PlanRunner {
     for (std::size_t i = 0; i < mbJobs.size(); ++i) runMbRows(mbTruths[i], mbJobs[i]);
   }
 
-  void finish() { progress_.finish(); }
+  void finish() {
+    finishPending();
+    progress_.finish();
+  }
 
  private:
   MbTruth mbTruth(const RayScene& rays, std::size_t t) {
@@ -99,11 +104,13 @@ class PlanRunner {
     return truth;
   }
 
-  // A finished row from the store, or `compute()` run now and stored; the observer sees it
-  // with the output it was made from.
-  template <typename Compute>
+  // A finished row from the store, or `shade(beforeTiming)` run now (it returns the rest of the
+  // row, which runs on another thread while the next row is built and makes its output, and is
+  // waited for before that row's timed runs: nothing overlaps a timing). The observer sees each
+  // row, in plan order, with the output it was made from.
+  template <typename Shade>
   void addRow(const RowJob& job, const Image& truth, const Image& gbuffer, const metrics::ComparisonConfig& config,
-              Compute&& compute) {
+              Shade&& shade) {
     std::optional<ResultRow> row = session_.rows.load(job.key);
     std::optional<Image> candidate;
     if (row && observer_) {
@@ -111,16 +118,49 @@ class PlanRunner {
       if (!candidate) row.reset();  // a row without its image cannot be judged: make both again
     }
     if (row) {
+      finishPending();
       ++outcome_.rowsReused;
-    } else {
-      ComputedRow computed = compute();
-      session_.rows.store(job.key, computed.row);
-      row = std::move(computed.row);
-      candidate = std::move(computed.candidate);
-      ++outcome_.rowsComputed;
+      record(job, std::move(*row), *candidate, truth, gbuffer, config);
+      return;
     }
-    ResultRow out = withIdentity(*row, plan_, job);
-    if (observer_) observer_(RowContext{plan_, job, out, *candidate, truth, gbuffer, config});
+    RowFinish finish = shade([this] { finishPending(); });
+    FXT_CHECK(!pending_);
+    Pending& p = pending_.emplace(Pending{&job, &truth, &gbuffer, &config, {}, {}});
+    p.done = std::async(std::launch::async, [this, &job, &p, finish = std::move(finish)] {
+      ComputedRow computed = finish(p.times);
+      session_.rows.store(job.key, computed.row);  // here: kept even if a later row fails
+      return computed;
+    });
+  }
+
+  // The row shaded last, finished: stored, seen by the observer, added.
+  void finishPending() {
+    if (!pending_) return;
+    pending_->done.wait();  // its task writes pending_->times until then
+    Pending p = std::move(*pending_);
+    pending_.reset();
+    ComputedRow computed = p.done.get();  // rethrows what finishing threw
+    outcome_.metricSeconds += p.times.metricSeconds;
+    ++outcome_.rowsComputed;
+    record(*p.job, std::move(computed.row), computed.candidate, *p.truth, *p.gbuffer, *p.config);
+  }
+
+  // On the way out of a truth's rows by an exception: the finishing thread reads that truth, so
+  // it is waited for (its row is stored; what it threw is dropped for the error on its way).
+  struct PendingGuard {
+    explicit PendingGuard(PlanRunner& r) : runner(r) {}
+    PendingGuard(const PendingGuard&) = delete;
+    PendingGuard& operator=(const PendingGuard&) = delete;
+    ~PendingGuard() {
+      if (runner.pending_) runner.pending_->done.wait();
+    }
+    PlanRunner& runner;
+  };
+
+  void record(const RowJob& job, ResultRow row, const Image& candidate, const Image& truth, const Image& gbuffer,
+              const metrics::ComparisonConfig& config) {
+    ResultRow out = withIdentity(row, plan_, job);
+    if (observer_) observer_(RowContext{plan_, job, out, candidate, truth, gbuffer, config});
     outcome_.rows.add(std::move(out));
     progress_.advance();
   }
@@ -152,22 +192,28 @@ class PlanRunner {
                                      scene.camera.fovYDegrees, scene.camera.nearPlane, scene.camera.farPlane);
     std::optional<AoEffectInputs> inputs;
     const metrics::ComparisonConfig config = aoComparisonConfig(gbuffer, job.settings.replicates, false);
+    const PendingGuard guard(*this);
     for (const RowJob& row : plan_.rows) {
       if (row.effect != EffectKind::Ao || row.truth != t) continue;
-      addRow(row, truth.result.images[row.radiusIndex], gbuffer, config, [&] {
+      addRow(row, truth.result.images[row.radiusIndex], gbuffer, config, [&](const std::function<void()>& beforeTiming) {
         if (!inputs) inputs = aoEffectInputs(gbuffer, camera);
         const std::size_t j = row.radiusIndex;
         const AoRowTruth rowTruth{gbuffer, truth.result.images[j],
                                   heightField ? &heightField->result.images[j] : nullptr, job};
         RowTimes times;
-        ComputedRow r = computeAoRow(session_, plan_, row, rowTruth, *inputs, times);
+        RowFinish finish = shadeAoRow(session_, plan_, row, rowTruth, *inputs, times, beforeTiming);
         outcome_.shaderSeconds += times.shaderSeconds;
-        outcome_.metricSeconds += times.metricSeconds;
-        r.row.set("gt.from_cache", truth.fromCache);
-        r.row.set("gt.seconds", truth.fromCache ? std::numeric_limits<double>::quiet_NaN() : truth.result.stats.seconds);
-        return r;
+        const bool fromCache = truth.fromCache;
+        const double seconds = fromCache ? std::numeric_limits<double>::quiet_NaN() : truth.result.stats.seconds;
+        return RowFinish([finish = std::move(finish), fromCache, seconds](RowTimes& finishing) {
+          ComputedRow r = finish(finishing);
+          r.row.set("gt.from_cache", fromCache);
+          r.row.set("gt.seconds", seconds);
+          return r;
+        });
       });
     }
+    finishPending();  // before the truth, heightField and inputs it reads go
   }
 
   void runMbRows(const MbTruth& truth, std::size_t t) {
@@ -175,20 +221,26 @@ class PlanRunner {
     std::optional<MotionBlurInputs> inputs;
     const metrics::ComparisonConfig config =
         motionBlurComparisonConfig(truth.sharp, truth.sharpFrame, job.settings.replicates, false);
+    const PendingGuard guard(*this);
     for (const RowJob& row : plan_.rows) {
       if (row.effect != EffectKind::MotionBlur || row.truth != t) continue;
-      addRow(row, truth.blurred, truth.sharp, config, [&] {
+      addRow(row, truth.blurred, truth.sharp, config, [&](const std::function<void()>& beforeTiming) {
         if (!inputs) inputs = motionBlurInputs(truth.sharp);
         RowTimes times;
-        ComputedRow r = computeMotionBlurRow(session_, plan_, row, truth, job, *inputs, times);
+        RowFinish finish = shadeMotionBlurRow(session_, plan_, row, truth, job, *inputs, times, beforeTiming);
         outcome_.shaderSeconds += times.shaderSeconds;
-        outcome_.metricSeconds += times.metricSeconds;
-        r.row.set("gt.from_cache", truth.fromCache);
-        r.row.set("gt.seconds", truth.fromCache || truth.sharpFrame ? std::numeric_limits<double>::quiet_NaN()
-                                                                     : truth.stats.seconds);
-        return r;
+        const bool fromCache = truth.fromCache;
+        const double seconds =
+            fromCache || truth.sharpFrame ? std::numeric_limits<double>::quiet_NaN() : truth.stats.seconds;
+        return RowFinish([finish = std::move(finish), fromCache, seconds](RowTimes& finishing) {
+          ComputedRow r = finish(finishing);
+          r.row.set("gt.from_cache", fromCache);
+          r.row.set("gt.seconds", seconds);
+          return r;
+        });
       });
     }
+    finishPending();  // before the truth and inputs it reads go
   }
 
   SweepSession& session_;
@@ -196,6 +248,17 @@ class PlanRunner {
   SweepOutcome& outcome_;
   const RowObserver& observer_;
   Progress progress_;
+  // The row being finished on its own thread; its pointers are into the plan and the scene's
+  // truths, which outlive it (finishPending() runs at the end of each truth's rows).
+  struct Pending {
+    const RowJob* job;
+    const Image* truth;
+    const Image* gbuffer;
+    const metrics::ComparisonConfig* config;
+    RowTimes times;
+    std::future<ComputedRow> done;
+  };
+  std::optional<Pending> pending_;
 };
 
 // The rows in the order a run adds them: per scene, the AO truths' rows, then motion blur's.

@@ -67,7 +67,7 @@ GroundTruthCache::Checked GroundTruthCache::check(const std::string& key) const 
     } else if (storedSum->second != entryChecksum(image)) {
       result.problem = "its pixels or header do not match their checksum";
     } else {
-      result.image = std::move(image);
+      result.value = std::move(image);
     }
   } catch (const std::bad_alloc&) {
     throw;  // out of memory says nothing about the entry
@@ -84,20 +84,11 @@ bool GroundTruthCache::contains(const std::string& key) const {
     spdlog::warn("cache entry {} is damaged ({}): a run will recompute it", pathFor(key).string(),
                  entry.problem);
   }
-  return entry.image.has_value();
+  return entry.value.has_value();
 }
 
 std::optional<Image> GroundTruthCache::load(const std::string& key) const {
-  Checked entry = check(key);
-  // On a shared store another host may have renamed a good entry over the one just read (NFS
-  // then fails the read with ESTALE): read once more before calling it damaged and removing it.
-  if (!entry.problem.empty()) entry = check(key);
-  if (!entry.problem.empty()) {
-    spdlog::warn("cache entry {} is damaged ({}): recomputing", pathFor(key).string(), entry.problem);
-    std::error_code ec;
-    fs::remove(pathFor(key), ec);
-  }
-  return std::move(entry.image);
+  return loadCheckedEntry<Image>(pathFor(key), "cache entry", [&] { return check(key); });
 }
 
 void GroundTruthCache::store(const std::string& key, Image image) const {

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "core/checked_entry.h"
 #include "core/image.h"
 
 namespace fxt {
@@ -44,10 +45,7 @@ class GroundTruthCache {
   static std::string entryChecksum(const Image& image);
 
  private:
-  struct Checked {
-    std::optional<Image> image;  // set when the entry verifies
-    std::string problem;         // why it does not, when it is there
-  };
+  using Checked = CheckedEntry<Image>;
   [[nodiscard]] Checked check(const std::string& key) const;
 
   std::filesystem::path folder_;

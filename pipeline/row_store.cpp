@@ -134,7 +134,7 @@ RowStore::Checked RowStore::check(const std::string& key) const {
     if (j["checksum"].get<std::string>() != checksum(key, row)) {
       throw std::runtime_error("its cells do not match their checksum");
     }
-    result.row = std::move(row);
+    result.value = std::move(row);
   } catch (const std::bad_alloc&) {
     throw;  // out of memory says nothing about the entry
   } catch (const std::exception& e) {
@@ -148,20 +148,11 @@ bool RowStore::contains(const std::string& key) const {
   if (!entry.problem.empty()) {
     spdlog::warn("stored row {} is damaged ({}): a run will recompute it", pathFor(key).string(), entry.problem);
   }
-  return entry.row.has_value();
+  return entry.value.has_value();
 }
 
 std::optional<ResultRow> RowStore::load(const std::string& key) const {
-  Checked entry = check(key);
-  // On a shared store another host may have renamed a good entry over the one just read (NFS
-  // then fails the read with ESTALE): read once more before calling it damaged and removing it.
-  if (!entry.problem.empty()) entry = check(key);
-  if (!entry.problem.empty()) {
-    spdlog::warn("stored row {} is damaged ({}): recomputing", pathFor(key).string(), entry.problem);
-    std::error_code ec;
-    fs::remove(pathFor(key), ec);
-  }
-  return std::move(entry.row);
+  return loadCheckedEntry<ResultRow>(pathFor(key), "stored row", [&] { return check(key); });
 }
 
 void RowStore::store(const std::string& key, const ResultRow& row) const {

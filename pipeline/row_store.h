@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 
+#include "core/checked_entry.h"
 #include "pipeline/result_table.h"
 
 namespace fxt {
@@ -43,10 +44,7 @@ class RowStore {
   static std::string checksum(const std::string& key, const ResultRow& row);
 
  private:
-  struct Checked {
-    std::optional<ResultRow> row;  // set when the entry verifies
-    std::string problem;           // why it does not, when it is there
-  };
+  using Checked = CheckedEntry<ResultRow>;
   [[nodiscard]] Checked check(const std::string& key) const;
 
   std::filesystem::path folder_;

@@ -15,7 +15,7 @@
 namespace fxt {
 
 // Bumped whenever ground-truth code changes the numbers it produces.
-inline constexpr const char* kGroundTruthVersion = "gt-4";
+inline constexpr const char* kGroundTruthVersion = "gt-5";
 
 class GroundTruthCache {
  public:

@@ -10,6 +10,13 @@
 // by up to 4% of the target and thickened the error's tails. Both halves run until both have
 // stopped; the result is the mean of the two halves' means.
 //
+// Where the halves are read decides how their spreads were selected: halves read at one round
+// both met the rule there (spreads selected small), halves read apart include one read before
+// it met the rule (selected large). The error bar scales the spread part by a factor for each
+// case, measured under a Gaussian null so that error / stderr has Student's t15 variance in
+// both (docs/ground-truth-statistics.md, "The rule's own tails"); without it the mixture had
+// twice t15's tails at 6 sigma.
+//
 // Error bars never claim less than the resolution floor. A replicate's mean of m samples of a
 // quantity whose samples are `range` apart moves in steps of range / m; an unbiased replicate
 // of a value a fraction f of a step past a lattice point must spread over the two points
@@ -29,6 +36,15 @@ namespace fxt {
 
 class CrossFitStopping {
  public:
+  // The spread part of a half's error is multiplied by kTogether where the halves are read at
+  // one round, by kApart where they are read apart; each half's rule uses kTogether (its
+  // error as claimed were it read where it stopped), so halves read together claim within the
+  // target. Measured: the Gaussian null at a variance decay of 1.5 per doubling (3.2M points)
+  // reads error / stderr with rms 1.182 together and 0.947 apart; t15's is sqrt(15 / 13) =
+  // 1.074. Over decays 1 to 2 the ratios run 1.13 to 1.08 and 0.90 to 0.87.
+  static constexpr double kTogether = 1.10;
+  static constexpr double kApart = 0.88;
+
   // `channels`: the quantities estimated from the same samples (AO's radii, motion blur's
   // R, G, B); the rule stops on the worst. `target`: the standard error to stop at, or 0 for
   // a fixed budget (no rule: the joint spread of all replicates at the last round).
@@ -60,7 +76,7 @@ class CrossFitStopping {
       for (int c = 0; c < C_; ++c) {
         const Stats s = stats(m, sums, c, 0, K_, std::max(rangeOf(0, c), rangeOf(1, c)));
         value_[static_cast<std::size_t>(c)] = s.mean;
-        error_[static_cast<std::size_t>(c)] = s.stderr;
+        error_[static_cast<std::size_t>(c)] = s.error(1.0);  // nothing selected: the spread as it is
       }
       return true;
     }
@@ -72,19 +88,21 @@ class CrossFitStopping {
       for (int c = 0; c < C_; ++c) {
         const Stats s = stats(m, sums, c, h == 0 ? 0 : half_, h == 0 ? half_ : K_, rangeOf(h, c));
         at(r, c, h) = s;
-        worst = std::max(worst, s.stderr);
+        worst = std::max(worst, s.error(kTogether));
       }
-      // Each half's own rule: its mean's error within sqrt(2) of the target, so the mean of
-      // two such halves is within the target.
+      // Each half's own rule: its mean's error, as claimed were the halves read together,
+      // within sqrt(2) of the target, so the mean of two such halves is within the target.
       if (stopped_[h] < 0 && (worst <= std::sqrt(2.0) * target_ || last)) stopped_[h] = r;
     }
     if (stopped_[0] < 0 || stopped_[1] < 0) return false;
+    const double factor = stopped_[0] == stopped_[1] ? kTogether : kApart;
     for (int c = 0; c < C_; ++c) {
       // Half 0 at half 1's stopping round and the other way round.
       const Stats& a = at(stopped_[1], c, 0);
       const Stats& b = at(stopped_[0], c, 1);
       value_[static_cast<std::size_t>(c)] = 0.5 * (a.mean + b.mean);
-      error_[static_cast<std::size_t>(c)] = 0.5 * std::sqrt(a.stderr * a.stderr + b.stderr * b.stderr);
+      const double ea = a.error(factor), eb = b.error(factor);
+      error_[static_cast<std::size_t>(c)] = 0.5 * std::sqrt(ea * ea + eb * eb);
     }
     return true;
   }
@@ -92,7 +110,7 @@ class CrossFitStopping {
   [[nodiscard]] int half() const { return half_; }  // replicates [0, half) are the first half
   // After round() returned true: the round at which half h was read (the other half's
   // stopping round). Halves read at one round have spreads selected small there (both met the
-  // rule), halves read apart large ones: the source of the rule's tails beyond t
+  // rule), halves read apart large ones: what the error bar's factor depends on
   // (docs/ground-truth-statistics.md). Adaptive stopping only.
   [[nodiscard]] int readRound(int h) const {
     FXT_CHECK(target_ != 0.0);
@@ -126,12 +144,16 @@ class CrossFitStopping {
 
  private:
   struct Stats {
-    double mean = 0.0, stderr = 0.0;
+    double mean = 0.0;
+    double spread = 0.0;  // the replicates' spread over sqrt(count)
+    double floor = 0.0;   // the resolution floor
+    // The error claimed with the spread part scaled by `factor` (1: the plain spread), floored.
+    [[nodiscard]] double error(double factor) const { return std::max(factor * spread, floor); }
   };
   Stats& at(int round, int c, int h) { return history_[static_cast<std::size_t>((round * C_ + c) * 2 + h)]; }
 
-  // The mean of replicates [first, end) of channel c and its standard error: their spread
-  // over sqrt(count) (replicate means are independent, identically distributed), floored.
+  // The mean of replicates [first, end) of channel c, their spread over sqrt(count) (replicate
+  // means are independent, identically distributed) and the resolution floor.
   [[nodiscard]] Stats stats(int m, std::span<const double> sums, int c, int first, int end, double range) const {
     const int n = end - first;
     double mean = 0.0;
@@ -143,7 +165,7 @@ class CrossFitStopping {
       var += d * d;
     }
     var /= n - 1;
-    return {mean, std::max(std::sqrt(var / n), resolutionFloor(n, m, range))};
+    return {mean, std::sqrt(var / n), resolutionFloor(n, m, range)};
   }
 
   int K_, C_;

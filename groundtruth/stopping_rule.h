@@ -13,9 +13,9 @@
 // Where the halves are read decides how their spreads were selected: halves read at one round
 // both met the rule there (spreads selected small), halves read apart include one read before
 // it met the rule (selected large). The error bar scales the spread part by a factor for each
-// case, measured under a Gaussian null so that error / stderr has Student's t15 variance in
-// both (docs/ground-truth-statistics.md, "The rule's own tails"); without it the mixture had
-// twice t15's tails at 6 sigma.
+// case, measured under a Gaussian null: the variance stays unbiased and the far tails come
+// down to Student's t15 (docs/ground-truth-statistics.md, "The rule's own tails"); without it
+// the mixture had twice t15's tails at 6 sigma.
 //
 // Error bars never claim less than the resolution floor. A replicate's mean of m samples of a
 // quantity whose samples are `range` apart moves in steps of range / m; an unbiased replicate
@@ -39,11 +39,13 @@ class CrossFitStopping {
   // The spread part of a half's error is multiplied by kTogether where the halves are read at
   // one round, by kApart where they are read apart; each half's rule uses kTogether (its
   // error as claimed were it read where it stopped), so halves read together claim within the
-  // target. Measured: the Gaussian null at a variance decay of 1.5 per doubling (3.2M points)
-  // reads error / stderr with rms 1.182 together and 0.947 apart; t15's is sqrt(15 / 13) =
-  // 1.074. Over decays 1 to 2 the ratios run 1.13 to 1.08 and 0.90 to 0.87.
-  static constexpr double kTogether = 1.10;
-  static constexpr double kApart = 0.88;
+  // target. Two factors for two conditions, solved under a Gaussian null (variance decay 1.5
+  // per doubling, 3.2M points): the claimed variance stays unbiased over all points (as it is
+  // with no factors, by the cross-fitting: what the noise-aware MSE subtracts), and |z| > 6
+  // comes at t15's rate (twice it with no factors). Over decays 1 to 2 the variance ratio
+  // stays within 1% of 1 and the tails within 0.86x to 1.12x of t15's.
+  static constexpr double kTogether = 1.07;
+  static constexpr double kApart = 0.97;
 
   // `channels`: the quantities estimated from the same samples (AO's radii, motion blur's
   // R, G, B); the rule stops on the worst. `target`: the standard error to stop at, or 0 for

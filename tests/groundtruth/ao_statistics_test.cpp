@@ -108,9 +108,11 @@ int scaled(int points) {
 // would meet the target at a round uniform in [0, 5], no floor. Selection still works on the
 // halves' spreads: halves read at the round where both stopped have spreads selected small
 // there, halves read apart large ones; each half's mean is exactly t at its reading, but the
-// mixture is heavier-tailed than one t. This is the tail the tests compare against besides t15.
+// mixture of the two is heavier-tailed than one t, which the rule's factors for the two cases
+// (CrossFitStopping::kTogether, kApart) correct. The tests compare against this besides t15.
 struct NullTails {
   double p4 = 0.0, p6 = 0.0, apart = 0.0, rms = 0.0;  // rates per point; rms z
+  double variance = 0.0;                               // rms stderr / rms error
 };
 NullTails crossFitNull(int points, double decay, int replicates) {
   std::mt19937_64 rng(0x5eed0fu);
@@ -121,7 +123,7 @@ NullTails crossFitNull(int points, double decay, int replicates) {
   std::vector<double> sums(static_cast<std::size_t>(replicates)), y(sums.size());
   const std::vector<double> range(2, 0.0);  // no resolution floor
   NullTails t;
-  double sumZ2 = 0.0;
+  double sumZ2 = 0.0, sumError2 = 0.0, sumStderr2 = 0.0;
   for (int p = 0; p < points; ++p) {
     // A half's stderr is sd / sqrt(K/2); it meets sqrt(2) target at round `meets`.
     const double meets = 5.0 * uniform(rng);
@@ -139,32 +141,41 @@ NullTails crossFitNull(int points, double decay, int replicates) {
     }
     const double z = rule.value(0) / rule.stderr(0);
     sumZ2 += z * z;
+    sumError2 += rule.value(0) * rule.value(0);
+    sumStderr2 += rule.stderr(0) * rule.stderr(0);
     t.p4 += std::abs(z) > 4.0;
     t.p6 += std::abs(z) > 6.0;
     t.apart += rule.readRound(0) != rule.readRound(1);
   }
   t.p4 /= points, t.p6 /= points, t.apart /= points, t.rms = std::sqrt(sumZ2 / points);
+  t.variance = std::sqrt(sumStderr2 / sumError2);
   return t;
 }
 
 // The null the Judge compares with: variance falling as n^-1.5 (Owen-scrambled Sobol on an
-// indicator with an edge), 400k points (fixed seed: the same prediction every run).
+// indicator with an edge), 1.6M points (fixed seed: the same prediction every run; 40 points
+// past 6 sigma, so the prediction's own noise is 16% there).
 const NullTails& ruleNull() {
-  static const NullTails null = crossFitNull(400000, 1.5, 16);
+  static const NullTails null = crossFitNull(1600000, 1.5, 16);
   return null;
 }
 
 TEST(AoStatistics, CrossFitRuleTailsUnderAGaussianNull) {
-  // With no discreteness at all the rule's error / stderr is near t15 in the body and
-  // heavier in the far tail (the selection of the halves' spreads, see crossFitNull):
-  // the measured counts of the closed forms are held to this, not only to t15.
+  // With no discreteness at all the rule's claimed variance is unbiased (rms stderr / rms
+  // error 1: what the noise-aware MSE subtracts) and its error / stderr has t15's tails: the
+  // factors for halves read together and apart were solved for those two conditions. Without
+  // them (both 1) the variance is as right but |z| > 4 comes 1.24x and |z| > 6 2x t15's rate
+  // (docs/ground-truth-statistics.md), which the bounds below reject.
   const NullTails& t = ruleNull();
-  std::cout << "[ measured ] Gaussian null: halves read apart " << t.apart << ", rms z " << t.rms << ", |z| > 4 "
-            << t.p4 << " (t15 " << studentTail(4.0, 15) << "), |z| > 6 " << t.p6 << " (t15 " << studentTail(6.0, 15)
+  const double t4 = studentTail(4.0, 15), t6 = studentTail(6.0, 15);
+  std::cout << "[ measured ] Gaussian null: halves read apart " << t.apart << ", rms stderr / rms error " << t.variance
+            << ", rms z " << t.rms << ", |z| > 4 " << t.p4 << " (t15 " << t4 << "), |z| > 6 " << t.p6 << " (t15 " << t6
             << ")\n";
-  EXPECT_NEAR(t.rms, 1.0, 0.1) << "the error bar is right in the body";
-  EXPECT_LT(t.p4, 2.0 * studentTail(4.0, 15));
-  EXPECT_LT(t.p6, 5.0 * studentTail(6.0, 15));
+  EXPECT_NEAR(t.variance, 1.0, 0.02) << "the claimed variance is unbiased";
+  EXPECT_NEAR(t.rms, std::sqrt(15.0 / 13.0), 0.05) << "t15's E[z^2] is 15 / 13";
+  EXPECT_GT(t.p4, 0.75 * t4);
+  EXPECT_LT(t.p4, 1.15 * t4);
+  EXPECT_LT(t.p6, 1.5 * t6);
 }
 
 // ---- the judgement --------------------------------------------------------------------------
@@ -249,8 +260,9 @@ class Judge {
     EXPECT_LE(z4_, 2.0 * n4);
     EXPECT_GE(z4_, 0.5 * n4);
     EXPECT_LE(z6_, poissonQuantile999(2.0 * n6));
-    // Where the tails come from: halves read at one round have spreads selected small there
-    // (both met the rule), halves read apart large ones (crossFitNull).
+    // By how the halves were read: at one round their spreads were selected small there (both
+    // met the rule), apart large ones (crossFitNull); the factors of the rule share the tails
+    // between the two, the together group keeps the larger part.
     if (together_.n + apart_.n > 0) {
       for (const auto& [what, g] : {std::pair{"halves read together", &together_}, {"halves read apart", &apart_}}) {
         std::cout << "[ measured ]   " << what << ": " << g->n << " points, |z| > 4: " << g->z4 << " (t" << dof_ << " "

@@ -80,7 +80,9 @@ TEST_F(GateTest, EveryEditInTheCorpusGetsItsVerdict) {
     const std::string expect = edit.at("expect");
     const int code = expect == "pass" ? 0 : expect == "fail" ? 1 : 2;
     EXPECT_EQ(r.exitCode, code) << name << "\n" << r.output;
-    if (edit.contains("names")) EXPECT_THAT(r.output, HasSubstr(edit.at("names").get<std::string>())) << name;
+    if (edit.contains("names")) {
+      EXPECT_THAT(r.output, HasSubstr(edit.at("names").get<std::string>())) << name;
+    }
     if (expect == "fail") {
       // CI reads the verdict: JUnit parsed by a real XML parser, the summary's table, the heatmap.
       const std::string parse = "python3 -c \"import sys, xml.etree.ElementTree as ET; r = ET.parse(sys.argv[1]).getroot(); "

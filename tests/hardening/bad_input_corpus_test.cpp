@@ -21,6 +21,7 @@
 #include "core/file_name.h"
 #include "core/image_io.h"
 #include "scenes/gltf_test_writer.h"
+#include "support/run_binary.h"
 #include "support/temp_dir.h"
 
 namespace fxt {
@@ -78,23 +79,12 @@ std::set<std::string> filesUnder(const fs::path& root) {
   return files;
 }
 
-struct Outcome {
-  int exitCode = -1;  // -1: killed by a signal (an abort is a failure, not an exit code)
-  std::string output;
-};
+using Outcome = testing::CommandResult;
 
 Outcome run(const fs::path& cwd, const fs::path& cache, const std::string& args) {
   // `timeout`: a case that blocks (a FIFO opened for reading) fails with 124 instead of hanging.
-  const std::string cmd = "cd " + cwd.string() + " && XDG_CACHE_HOME=" + cache.string() +
-                          " timeout 120 " + FXTRUTH_BINARY + " -q " + args + " 2>&1";
-  Outcome r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
-  const int status = ::pclose(pipe);
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return testing::runCommand("cd " + cwd.string() + " && XDG_CACHE_HOME=" + cache.string() + " timeout 120 " +
+                             FXTRUTH_BINARY + " -q " + args + " 2>&1");
 }
 
 const std::string kTriangle = testing::bytesOf(std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0});

@@ -130,27 +130,33 @@ ComputedRow finishAoRow(SweepSession& session, const SweepPlan& plan, const RowJ
 ComputedRow finishMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& job, const MbTruth& truth,
                                 const MbTruthJob& truthJob, const MotionBlurInputs& inputs,
                                 const TimedRun<MotionBlurRun>& timed, const Image& candidate, RowTimes& times);
+
+// The effect built, its output run, `beforeTiming()`, then the timed runs; the shading's wall
+// time less that call goes to `times`.
+template <typename Effect, typename Settings, typename Inputs, typename ImageOf>
+auto shadeTimed(SweepSession& session, const SweepPlan& plan, const Settings& settings, const Inputs& inputs,
+                ImageOf&& imageOf, RowTimes& times, const std::function<void()>& beforeTiming) {
+  Stopwatch shaderWatch;
+  double waited = 0.0;
+  const Effect effect(*session.vulkan, *session.compiler, settings);
+  using Run = decltype(effect.run(inputs));
+  auto timed = std::make_shared<TimedRun<Run>>(timedRuns(
+      plan.timingRepeats, [&](bool timesOnly) { return effect.run(inputs, {.timesOnly = timesOnly}); },
+      [&] {
+        Stopwatch wait;
+        beforeTiming();
+        waited = wait.seconds();
+      }));
+  Image candidate = imageOf(effect, timed->run);
+  times.shaderSeconds += shaderWatch.seconds() - waited;
+  return std::pair{std::move(timed), std::move(candidate)};
+}
+
 }  // namespace
 
 RowFinish shadeAoRow(SweepSession& session, const SweepPlan& plan, const RowJob& job, const AoRowTruth& truth,
                      const AoEffectInputs& inputs, RowTimes& times, const std::function<void()>& beforeTiming) {
-  const AoEffectSettings& settings = *job.ao;
-  Stopwatch shaderWatch;
-  double waited = 0.0;
-  auto shaded = std::make_shared<TimedRun<AoEffectRun>>();
-  Image candidate;
-  {
-    const AoEffect effect(*session.vulkan, *session.compiler, settings);
-    *shaded = timedRuns(
-        plan.timingRepeats, [&](bool timesOnly) { return effect.run(inputs, {.timesOnly = timesOnly}); },
-        [&] {
-          Stopwatch wait;
-          beforeTiming();
-          waited = wait.seconds();
-        });
-    candidate = aoEffectImage(effect, shaded->run);
-  }
-  times.shaderSeconds += shaderWatch.seconds() - waited;
+  auto [shaded, candidate] = shadeTimed<AoEffect>(session, plan, *job.ao, inputs, aoEffectImage, times, beforeTiming);
   return [&session, &plan, &job, truth, &inputs, shaded, candidate = std::move(candidate)](RowTimes& finishing) {
     return finishAoRow(session, plan, job, truth, inputs, *shaded, candidate, finishing);
   };
@@ -221,24 +227,10 @@ ComputedRow finishAoRow(SweepSession& session, const SweepPlan& plan, const RowJ
 RowFinish shadeMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& job, const MbTruth& truth,
                              const MbTruthJob& truthJob, const MotionBlurInputs& inputs, RowTimes& times,
                              const std::function<void()>& beforeTiming) {
-  const MotionBlurSettings& settings = *job.motionBlur;
-  Stopwatch shaderWatch;
-  double waited = 0.0;
-  auto shaded = std::make_shared<TimedRun<MotionBlurRun>>();
-  Image candidate;
-  {
-    const MotionBlurEffect effect(*session.vulkan, *session.compiler, settings);
-    *shaded = timedRuns(
-        plan.timingRepeats, [&](bool timesOnly) { return effect.run(inputs, {.timesOnly = timesOnly}); },
-        [&] {
-          Stopwatch wait;
-          beforeTiming();
-          waited = wait.seconds();
-        });
-    candidate = motionBlurImage(effect, shaded->run);
-  }
-  times.shaderSeconds += shaderWatch.seconds() - waited;
-  return [&session, &plan, &job, &truth, &truthJob, &inputs, shaded, candidate = std::move(candidate)](RowTimes& finishing) {
+  auto [shaded, candidate] =
+      shadeTimed<MotionBlurEffect>(session, plan, *job.motionBlur, inputs, motionBlurImage, times, beforeTiming);
+  return [&session, &plan, &job, &truth, &truthJob, &inputs, shaded, candidate = std::move(candidate)](
+             RowTimes& finishing) {
     return finishMotionBlurRow(session, plan, job, truth, truthJob, inputs, *shaded, candidate, finishing);
   };
 }

@@ -120,7 +120,7 @@ class PlanRunner {
     if (row) {
       finishPending();
       ++outcome_.rowsReused;
-      record(job, std::move(*row), *candidate, truth, gbuffer, config);
+      record(job, std::move(*row), candidate ? &*candidate : nullptr, truth, gbuffer, config);
       return;
     }
     RowFinish finish = shade([this] { finishPending(); });
@@ -142,7 +142,7 @@ class PlanRunner {
     ComputedRow computed = p.done.get();  // rethrows what finishing threw
     outcome_.metricSeconds += p.times.metricSeconds;
     ++outcome_.rowsComputed;
-    record(*p.job, std::move(computed.row), computed.candidate, *p.truth, *p.gbuffer, *p.config);
+    record(*p.job, std::move(computed.row), &computed.candidate, *p.truth, *p.gbuffer, *p.config);
   }
 
   // On the way out of a truth's rows by an exception: the finishing thread reads that truth, so
@@ -157,10 +157,14 @@ class PlanRunner {
     PlanRunner& runner;
   };
 
-  void record(const RowJob& job, ResultRow row, const Image& candidate, const Image& truth, const Image& gbuffer,
+  // `candidate`: the row's output; a stored row's is loaded only for an observer.
+  void record(const RowJob& job, ResultRow row, const Image* candidate, const Image& truth, const Image& gbuffer,
               const metrics::ComparisonConfig& config) {
     ResultRow out = withIdentity(row, plan_, job);
-    if (observer_) observer_(RowContext{plan_, job, out, candidate, truth, gbuffer, config});
+    if (observer_) {
+      FXT_CHECK(candidate != nullptr);
+      observer_(RowContext{plan_, job, out, *candidate, truth, gbuffer, config});
+    }
     outcome_.rows.add(std::move(out));
     progress_.advance();
   }

@@ -1,8 +1,10 @@
-// `fxtruth scenes`: the built-in scene library with what each scene asks for.
+// `fxtruth scenes`: the built-in scene library with what each scene asks for, and the stress
+// scene families with their parameters (a stress scene is named by its values).
 #include <fmt/format.h>
 
 #include "app/verbs.h"
 #include "scenes/scene_library.h"
+#include "scenes/stress_scene.h"
 
 namespace fxt::app {
 
@@ -23,6 +25,17 @@ void addScenesVerb(CLI::App& app, VerbRun& run) {
                    scene.triangleCount(), scene.hasMotion() ? "yes" : "no", scene.description);
       }
       fmt::print("\nscene folder: {}\n", builtinSceneDir().string());
+      fmt::print("\nstress families (scene names like {}slab.distance_m=1000.gap_m=0.01; docs/stability.md):\n",
+                 kStressPrefix);
+      for (const StressFamily& family : stressFamilies()) {
+        std::string effects = family.ao ? "ao" : "";
+        if (family.motionBlur) effects += (effects.empty() ? "" : ",") + std::string("motion_blur");
+        fmt::print("{}{:<10} {:<16} {}\n", kStressPrefix, family.name, effects, family.description);
+        for (const StressParameter& p : family.parameters) {
+          fmt::print("    {:<16} [{}, {}], default {}{}  {}\n", p.name, p.min, p.max, p.fallback,
+                     p.integer ? ", integer" : "", p.meaning);
+        }
+      }
       return 0;
     };
   });

@@ -31,6 +31,11 @@ TEST(Cli, ScenesListsTheLibraryWithEffects) {
     EXPECT_THAT(r.output, HasSubstr(name));
   }
   EXPECT_THAT(r.output, HasSubstr("ao,motion_blur"));
+  // And the stress families, each with its parameters and their ranges.
+  for (const char* family : {"stress-slab", "stress-coplanar", "stress-grazing", "stress-velocity"}) {
+    EXPECT_THAT(r.output, HasSubstr(family));
+  }
+  EXPECT_THAT(r.output, HasSubstr("gap_m            [0, 10], default 0.01"));
 }
 
 TEST(Cli, GBufferWritesTheExrWithEveryChannel) {

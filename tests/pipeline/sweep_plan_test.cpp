@@ -9,19 +9,14 @@
 
 #include "core/error.h"
 #include "support/temp_dir.h"
+#include "support/test_versions.h"
 
 namespace fxt {
 namespace {
 
 using ::testing::HasSubstr;
 
-Versions someVersions() {
-  Versions v;
-  v.fxtruth = "test";
-  v.device = "a device";
-  v.shadersHash = "0123";
-  return v;
-}
+using testing::someVersions;
 
 std::string errorOf(const std::string& spec) {
   try {

@@ -14,19 +14,14 @@
 #include "core/error.h"
 #include "pipeline/cost_model.h"
 #include "support/temp_dir.h"
+#include "support/test_versions.h"
 
 namespace fxt {
 namespace {
 
 using ::testing::HasSubstr;
 
-Versions someVersions() {
-  Versions v;
-  v.fxtruth = "test";
-  v.device = "a device";
-  v.shadersHash = "0123";
-  return v;
-}
+using testing::someVersions;
 
 // 2 scenes x 4 AO budgets, and motion blur (cornell-box only): 9 truth groups of 2 rows each.
 SweepPlan nineGroups() {

@@ -16,6 +16,7 @@
 #include "groundtruth/gbuffer.h"
 #include "pipeline/sweep_plan.h"
 #include "scenes/scene_library.h"
+#include "support/test_versions.h"
 
 namespace fxt {
 namespace {
@@ -128,13 +129,7 @@ TEST(StressScene, VelocityFamilyHoldsItsSpeedInPixels) {
   }
 }
 
-Versions someVersions() {
-  Versions v;
-  v.fxtruth = "test";
-  v.device = "a device";
-  v.shadersHash = "0123";
-  return v;
-}
+using testing::someVersions;
 
 TEST(StressAxes, ASpecFamilyExpandsIntoOneSceneEach) {
   const SweepSpec spec = parseSweepSpec(R"({

@@ -111,6 +111,9 @@ class PlanRunner {
   template <typename Shade>
   void addRow(const RowJob& job, const Image& truth, const Image& gbuffer, const metrics::ComparisonConfig& config,
               Shade&& shade) {
+    // Two jobs may share a key (two scenes of one content, two labels of one setting): the
+    // second reuses what the first stores, so that one is finished before the store is read.
+    if (pending_ && pending_->job->key == job.key) finishPending();
     std::optional<ResultRow> row = session_.rows.load(job.key);
     std::optional<Image> candidate;
     if (row && observer_) {

@@ -110,6 +110,29 @@ TEST(Sweep, RunsOnlyTheEffectsEachSceneAsksForAndReusesTheStore) {
   EXPECT_EQ(countFiles(rows, ".json"), 6u);
 }
 
+// Two labels of one setting share a row key: the second reuses the first's row even when it
+// comes right after it, while the first is still being finished on its own thread.
+TEST(Sweep, ARowRightAfterOneOfTheSameKeyReusesIt) {
+  Progress::setQuiet(true);
+  testing::TempDir dir;
+  const SweepSpec spec = parseSweepSpec(R"({
+    "scenes": ["floor-wall"],
+    "resolution": [48, 27],
+    "truth": {"ao": {"max_samples": 128, "target_stderr": 0.02, "heightfield": false}},
+    "ao": [{"tier": "dx11", "radius": 0.5}, {"tier": "dx11", "taps": 9, "radius": 0.5}]
+  })", "dup.sweep.json");
+  RunOptions options;
+  options.output = dir / "out";
+  options.cache = dir / "cache";
+  options.images = false;
+  const SweepOutcome outcome = runSweep(spec, options);
+  ASSERT_EQ(outcome.rows.rows().size(), 2u);
+  EXPECT_EQ(outcome.rows.rows()[0].text("row_key"), outcome.rows.rows()[1].text("row_key"));
+  EXPECT_EQ(outcome.rowsComputed, 1);
+  EXPECT_EQ(outcome.rowsReused, 1);
+  EXPECT_NE(outcome.rows.rows()[0].text("setting"), outcome.rows.rows()[1].text("setting"));
+}
+
 TEST(Sweep, TablesAreTidyAndSelfDescribing) {
   Progress::setQuiet(true);
   testing::TempDir dir;

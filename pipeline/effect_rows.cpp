@@ -121,16 +121,6 @@ void writeErrorImages(const SweepSession& session, const SweepPlan& plan, const 
                   stem.string() + ".error.png");
 }
 
-}  // namespace
-
-namespace {
-ComputedRow finishAoRow(SweepSession& session, const SweepPlan& plan, const RowJob& job, const AoRowTruth& truth,
-                        const AoEffectInputs& inputs, const TimedRun<AoEffectRun>& timed, const Image& candidate,
-                        RowTimes& times);
-ComputedRow finishMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& job, const MbTruth& truth,
-                                const MbTruthJob& truthJob, const MotionBlurInputs& inputs,
-                                const TimedRun<MotionBlurRun>& timed, const Image& candidate, RowTimes& times);
-
 // The effect built, its output run, `beforeTiming()`, then the timed runs; the shading's wall
 // time less that call goes to `times`.
 template <typename Effect, typename Settings, typename Inputs, typename ImageOf>
@@ -151,18 +141,6 @@ auto shadeTimed(SweepSession& session, const SweepPlan& plan, const Settings& se
   times.shaderSeconds += shaderWatch.seconds() - waited;
   return std::pair{std::move(timed), std::move(candidate)};
 }
-
-}  // namespace
-
-RowFinish shadeAoRow(SweepSession& session, const SweepPlan& plan, const RowJob& job, const AoRowTruth& truth,
-                     const AoEffectInputs& inputs, RowTimes& times, const std::function<void()>& beforeTiming) {
-  auto [shaded, candidate] = shadeTimed<AoEffect>(session, plan, *job.ao, inputs, aoEffectImage, times, beforeTiming);
-  return [&session, &plan, &job, truth, &inputs, shaded, candidate = std::move(candidate)](RowTimes& finishing) {
-    return finishAoRow(session, plan, job, truth, inputs, *shaded, candidate, finishing);
-  };
-}
-
-namespace {
 
 ComputedRow finishAoRow(SweepSession& session, const SweepPlan& plan, const RowJob& job, const AoRowTruth& truth,
                         const AoEffectInputs& inputs, const TimedRun<AoEffectRun>& timed, const Image& candidate,
@@ -222,21 +200,6 @@ ComputedRow finishAoRow(SweepSession& session, const SweepPlan& plan, const RowJ
   return {std::move(row), candidate};
 }
 
-}  // namespace
-
-RowFinish shadeMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& job, const MbTruth& truth,
-                             const MbTruthJob& truthJob, const MotionBlurInputs& inputs, RowTimes& times,
-                             const std::function<void()>& beforeTiming) {
-  auto [shaded, candidate] =
-      shadeTimed<MotionBlurEffect>(session, plan, *job.motionBlur, inputs, motionBlurImage, times, beforeTiming);
-  return [&session, &plan, &job, &truth, &truthJob, &inputs, shaded, candidate = std::move(candidate)](
-             RowTimes& finishing) {
-    return finishMotionBlurRow(session, plan, job, truth, truthJob, inputs, *shaded, candidate, finishing);
-  };
-}
-
-namespace {
-
 ComputedRow finishMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& job, const MbTruth& truth,
                                 const MbTruthJob& truthJob, const MotionBlurInputs& inputs,
                                 const TimedRun<MotionBlurRun>& timed, const Image& candidate, RowTimes& times) {
@@ -282,5 +245,24 @@ ComputedRow finishMotionBlurRow(SweepSession& session, const SweepPlan& plan, co
 }
 
 }  // namespace
+
+RowFinish shadeAoRow(SweepSession& session, const SweepPlan& plan, const RowJob& job, const AoRowTruth& truth,
+                     const AoEffectInputs& inputs, RowTimes& times, const std::function<void()>& beforeTiming) {
+  auto [shaded, candidate] = shadeTimed<AoEffect>(session, plan, *job.ao, inputs, aoEffectImage, times, beforeTiming);
+  return [&session, &plan, &job, truth, &inputs, shaded, candidate = std::move(candidate)](RowTimes& finishing) {
+    return finishAoRow(session, plan, job, truth, inputs, *shaded, candidate, finishing);
+  };
+}
+
+RowFinish shadeMotionBlurRow(SweepSession& session, const SweepPlan& plan, const RowJob& job, const MbTruth& truth,
+                             const MbTruthJob& truthJob, const MotionBlurInputs& inputs, RowTimes& times,
+                             const std::function<void()>& beforeTiming) {
+  auto [shaded, candidate] =
+      shadeTimed<MotionBlurEffect>(session, plan, *job.motionBlur, inputs, motionBlurImage, times, beforeTiming);
+  return [&session, &plan, &job, &truth, &truthJob, &inputs, shaded, candidate = std::move(candidate)](
+             RowTimes& finishing) {
+    return finishMotionBlurRow(session, plan, job, truth, truthJob, inputs, *shaded, candidate, finishing);
+  };
+}
 
 }  // namespace fxt

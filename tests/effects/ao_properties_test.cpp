@@ -452,11 +452,7 @@ TEST(AoProperties, RunsRepeatBitForBitAndReportEveryPass) {
                                               "blur-h", "blur-v"}));
   // A times-only run (the sweep's timing repeats) runs the same passes and reads nothing back.
   const AoEffectRun timed = effect.run(in, {.timesOnly = true});
-  ASSERT_EQ(timed.passTimes.size(), a.passTimes.size());
-  for (std::size_t i = 0; i < timed.passTimes.size(); ++i) {
-    EXPECT_EQ(timed.passTimes[i].pass, a.passTimes[i].pass);
-    EXPECT_GT(timed.passTimes[i].nanoseconds, 0.0) << timed.passTimes[i].pass;
-  }
+  testing::expectSamePassesTimed(a, timed);
   EXPECT_TRUE(timed.visibility.texels.empty());
   EXPECT_THROW((void)effect.run(in, {.keepIntermediates = true, .timesOnly = true}), std::exception);
   const Image image = aoEffectImage(effect, a);

@@ -78,4 +78,15 @@ inline std::int64_t ulpDistance(float a, float b) {
 
 inline bool sameBits(float a, float b) { return std::memcmp(&a, &b, sizeof(float)) == 0; }
 
+// A times-only run (the sweep's timing repeats) reports the passes a full run does, in its
+// order, each with a time.
+template <typename Run>
+void expectSamePassesTimed(const Run& full, const Run& timesOnly) {
+  ASSERT_EQ(timesOnly.passTimes.size(), full.passTimes.size());
+  for (std::size_t i = 0; i < timesOnly.passTimes.size(); ++i) {
+    EXPECT_EQ(timesOnly.passTimes[i].pass, full.passTimes[i].pass);
+    EXPECT_GT(timesOnly.passTimes[i].nanoseconds, 0.0) << timesOnly.passTimes[i].pass;
+  }
+}
+
 }  // namespace fxt::testing

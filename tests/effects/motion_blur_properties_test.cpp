@@ -293,11 +293,7 @@ TEST(MotionBlurProperties, RunsRepeatBitForBit) {
                            a.output.texels.size() * sizeof(glm::vec4)));
   // A times-only run (the sweep's timing repeats) runs the same passes and reads nothing back.
   const MotionBlurRun timed = effect.run(fast, {.timesOnly = true});
-  ASSERT_EQ(timed.passTimes.size(), a.passTimes.size());
-  for (std::size_t i = 0; i < timed.passTimes.size(); ++i) {
-    EXPECT_EQ(timed.passTimes[i].pass, a.passTimes[i].pass);
-    EXPECT_GT(timed.passTimes[i].nanoseconds, 0.0) << timed.passTimes[i].pass;
-  }
+  testing::expectSamePassesTimed(a, timed);
   EXPECT_TRUE(timed.output.texels.empty());
   // The twin does not depend on its thread count either.
   const auto oneThread = [&] {

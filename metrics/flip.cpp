@@ -267,16 +267,15 @@ ImageStages imageStages(const ChannelSet& set, const FlipSettings& settings) {
 class ReferenceMemo {
  public:
   std::shared_ptr<const ImageStages> stages(const ChannelSet& set, const FlipSettings& settings) {
-    Key key{set.width, set.height, settings.pixelsPerDegree, settings.encoding, {}};
-    for (const auto& plane : set.planes) key.values.insert(key.values.end(), plane.begin(), plane.end());
-    if (key.values.size() != set.channelCount() * set.pixelCount()) return compute(set, settings);
     {
       const std::lock_guard lock(mutex_);
       for (const Entry& e : entries_) {
-        if (e.key == key) return e.stages;
+        if (e.key.matches(set, settings)) return e.stages;
       }
     }
     auto made = compute(set, settings);
+    Key key{set.width, set.height, settings.pixelsPerDegree, settings.encoding, {}};
+    for (const auto& plane : set.planes) key.values.insert(key.values.end(), plane.begin(), plane.end());
     const std::size_t bytes = key.values.size() * sizeof(float) + made->lab.size() * sizeof(dvec3) +
                               2 * made->features.edge.size() * sizeof(float);
     if (bytes > kBudgetBytes / 2) return made;  // too big to keep
@@ -296,13 +295,22 @@ class ReferenceMemo {
     int width, height;
     double ppd;
     ColorEncoding encoding;
-    std::vector<float> values;
-    bool operator==(const Key& o) const {
-      // Bit patterns, not ==: the values are finite here (checked before), and -0 vs +0 or
-      // two NaN payloads must not meet as one.
-      return width == o.width && height == o.height && ppd == o.ppd && encoding == o.encoding &&
-             values.size() == o.values.size() &&
-             std::memcmp(values.data(), o.values.data(), values.size() * sizeof(float)) == 0;
+    std::vector<float> values;  // the planes one after the other
+    // Bit patterns, not ==: the values are finite here (checked before), and -0 vs +0 must
+    // not meet as one. Compared in place: a hit copies nothing.
+    [[nodiscard]] bool matches(const ChannelSet& set, const FlipSettings& settings) const {
+      if (width != set.width || height != set.height || ppd != settings.pixelsPerDegree ||
+          encoding != settings.encoding || values.size() != set.channelCount() * set.pixelCount()) {
+        return false;
+      }
+      const float* stored = values.data();
+      for (const auto& plane : set.planes) {
+        if (plane.size() != set.pixelCount() || std::memcmp(stored, plane.data(), plane.size_bytes()) != 0) {
+          return false;
+        }
+        stored += plane.size();
+      }
+      return true;
     }
   };
   struct Entry {

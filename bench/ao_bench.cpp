@@ -133,6 +133,10 @@ void AoRaysVsBare(benchmark::State& state) {
   const double n = static_cast<double>(f.rayCount());
   double integrator = 0, bare1 = 0, bare8 = 0, bare16 = 0, ratio = 0;
   std::size_t blocked8 = 0, blocked16 = 0;
+  // One untimed render first: the process's first one also starts TBB's workers and touches
+  // its memory for the first time, costs the bare loops after it do not pay (it read 0.78-0.80
+  // where the same integrator read 0.85-0.92 in the next benchmark, 2026-12-22).
+  (void)ao.render(f.gbuffer);
   for (auto _ : state) {
     Stopwatch w;
     const AoResult result = ao.render(f.gbuffer);
@@ -179,44 +183,52 @@ void HeightFieldVsTruth(benchmark::State& state) {
   s.targetStderr = 0.01;
   // Wall time, and the process's CPU time (both threads): on a machine shared with other work
   // the wall time moves with the other work's load; the CPU time each part takes far less.
-  double truth = 0, mesh = 0, marched = 0, build = 0, truthCpu = 0, meshCpu = 0;
+  // Three rounds, each part in turn, and the fastest of each: a slow spell of the machine
+  // lands on one round, not on one part.
+  constexpr int kRounds = 3;
+  double truth = kInfinity, mesh = kInfinity, marched = 0, build = kInfinity;
+  double truthCpu = kInfinity, meshCpu = kInfinity;
   auto cpu = [] { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; };
   std::uint64_t truthRays = 0, meshRays = 0;
   std::size_t quads = 0;
   for (auto _ : state) {
-    Stopwatch w;
-    double c = cpu();
-    truthRays = AmbientOcclusionIntegrator(rays, s).render(gbuffer).stats.rays;
-    truth += w.seconds();
-    truthCpu += cpu() - c;
-    w.restart();
-    c = cpu();
-    meshRays = HeightFieldAo(gbuffer, scene, s).render().stats.rays;  // the mesh build included
-    mesh += w.seconds();
-    meshCpu += cpu() - c;
-    w.restart();  // the build alone, for its share
-    quads = HeightFieldMesh(gbuffer, PinholeCamera(scene, scene.shutter.center),
-                                *std::max_element(s.radii.begin(), s.radii.end()))
-                    .quads();
-    build += w.seconds();
-    if (march) {
+    for (int round = 0; round < kRounds; ++round) {
+      Stopwatch w;
+      double c = cpu();
+      truthRays = AmbientOcclusionIntegrator(rays, s).render(gbuffer).stats.rays;
+      truth = std::min(truth, w.seconds());
+      truthCpu = std::min(truthCpu, cpu() - c);
       w.restart();
+      c = cpu();
+      meshRays = HeightFieldAo(gbuffer, scene, s).render().stats.rays;  // the mesh build included
+      mesh = std::min(mesh, w.seconds());
+      meshCpu = std::min(meshCpu, cpu() - c);
+      w.restart();  // the build alone, for its share
+      quads = HeightFieldMesh(gbuffer, PinholeCamera(scene, scene.shutter.center),
+                              *std::max_element(s.radii.begin(), s.radii.end()))
+                  .quads();
+      build = std::min(build, w.seconds());
+    }
+    if (march) {
+      Stopwatch w;
       (void)HeightFieldAo(gbuffer, scene, s, HeightFieldAo::Method::March).render();
       marched += w.seconds();
     }
   }
   const double it = static_cast<double>(state.iterations());
-  state.counters["truth_s"] = truth / it;
-  state.counters["heightfield_s"] = mesh / it;
+  state.counters["truth_s"] = truth;
+  state.counters["heightfield_s"] = mesh;
   state.counters["heightfield/truth"] = mesh / truth;
   state.counters["heightfield/truth_cpu"] = meshCpu / truthCpu;
-  state.counters["mesh_build_s"] = build / it;
+  state.counters["heightfield/truth_per_ray"] =
+      (mesh / static_cast<double>(meshRays)) / (truth / static_cast<double>(truthRays));
+  state.counters["mesh_build_s"] = build;
   state.counters["mesh_quads"] = static_cast<double>(quads);
   state.counters["truth_rays"] = static_cast<double>(truthRays);
   state.counters["heightfield_rays"] = static_cast<double>(meshRays);
   if (march) {
     state.counters["march_s"] = marched / it;
-    state.counters["march/truth"] = marched / truth;
+    state.counters["march/truth"] = marched / (truth * it);
   }
 }
 

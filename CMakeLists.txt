@@ -31,6 +31,13 @@ add_library(fxtruth_warnings INTERFACE)
 target_compile_options(fxtruth_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion)
 
+# The `tsan` preset: TBB runs one thread in every program (tools/tsan_serial_tbb.cpp), since
+# its task hand-offs happen inside a libtbb that is not built with TSan.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=thread")
+  target_sources(fxtruth_warnings INTERFACE ${CMAKE_SOURCE_DIR}/tools/tsan_serial_tbb.cpp)
+  target_link_libraries(fxtruth_warnings INTERFACE TBB::tbb)
+endif()
+
 # Where the built-in scene library lives; FXTRUTH_SCENE_DIR in the environment overrides it.
 set(FXTRUTH_BUILTIN_SCENE_DIR "${CMAKE_SOURCE_DIR}/scenes/library")
 

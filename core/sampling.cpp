@@ -195,6 +195,15 @@ using U32x16 = std::uint32_t __attribute__((vector_size(64)));
 
 #define FXT_LANES_INLINE [[gnu::always_inline]] inline
 
+// One clone per instruction set, picked when the program is loaded (an ifunc resolver). Not
+// under ThreadSanitizer: the resolvers run before its runtime is up and crash in instrumented
+// code (the `tsan` preset), so there every call takes the default clone's code.
+#if defined(__SANITIZE_THREAD__)
+#define FXT_LANES_CLONES
+#else
+#define FXT_LANES_CLONES __attribute__((target_clones("default", "avx2", "avx512f")))
+#endif
+
 FXT_LANES_INLINE U32x16 loadLanes(const std::uint32_t* p) {
   U32x16 v;
   std::memcpy(&v, p, sizeof v);
@@ -299,17 +308,17 @@ FXT_LANES_INLINE void splitLanes(std::uint32_t seedA, std::uint32_t firstA, std:
 
 }  // namespace
 
-__attribute__((target_clones("default", "avx2", "avx512f")))
+FXT_LANES_CLONES
 void owenSobol2(const SampleLanes& lanes, SampleBits& out) {
   owenSobol2Lanes(loadLanes(lanes.seed), loadLanes(lanes.index), out);
 }
 
-__attribute__((target_clones("default", "avx2", "avx512f")))
+FXT_LANES_CLONES
 void owenSobol2(std::uint32_t seed, std::uint32_t first, SampleBits& out) {
   owenSobol2Lanes(U32x16{} + seed, kIota + first, out);
 }
 
-__attribute__((target_clones("default", "avx2", "avx512f")))
+FXT_LANES_CLONES
 void owenSobol2(std::uint32_t seedA, std::uint32_t firstA, std::uint32_t seedB, std::uint32_t firstB, int split,
                 SampleBits& out) {
   U32x16 seed, index;
@@ -317,7 +326,7 @@ void owenSobol2(std::uint32_t seedA, std::uint32_t firstA, std::uint32_t seedB, 
   owenSobol2Lanes(seed, index, out);
 }
 
-__attribute__((target_clones("default", "avx2", "avx512f")))
+FXT_LANES_CLONES
 void random2(std::uint32_t seedA, std::uint32_t firstA, std::uint32_t seedB, std::uint32_t firstB, int split,
              SampleBits& out) {
   U32x16 seed, index;
@@ -325,26 +334,26 @@ void random2(std::uint32_t seedA, std::uint32_t firstA, std::uint32_t seedB, std
   random2Lanes(seed, index, out);
 }
 
-__attribute__((target_clones("default", "avx2", "avx512f")))
+FXT_LANES_CLONES
 void owenSobol2(const std::uint32_t* seeds, int sequences, int first, int m, std::uint32_t done, SampleBits& out) {
   U32x16 seed, index;
   roundLanes(seeds, sequences, first, m, done, seed, index);
   owenSobol2Lanes(seed, index, out);
 }
 
-__attribute__((target_clones("default", "avx2", "avx512f")))
+FXT_LANES_CLONES
 void random2(const std::uint32_t* seeds, int sequences, int first, int m, std::uint32_t done, SampleBits& out) {
   U32x16 seed, index;
   roundLanes(seeds, sequences, first, m, done, seed, index);
   random2Lanes(seed, index, out);
 }
 
-__attribute__((target_clones("default", "avx2", "avx512f")))
+FXT_LANES_CLONES
 void random2(const SampleLanes& lanes, SampleBits& out) {
   random2Lanes(loadLanes(lanes.seed), loadLanes(lanes.index), out);
 }
 
-__attribute__((target_clones("default", "avx2", "avx512f")))
+FXT_LANES_CLONES
 void random2(std::uint32_t seed, std::uint32_t first, SampleBits& out) {
   random2Lanes(U32x16{} + seed, kIota + first, out);
 }
@@ -402,7 +411,7 @@ FXT_LANES_INLINE void mapLanes(const SampleBits& points, float* lx, float* ly, f
 
 }  // namespace
 
-__attribute__((target_clones("default", "avx2", "avx512f")))
+FXT_LANES_CLONES
 void hemisphereDirections(HemisphereMap map, const SampleBits& points, const glm::mat3& basis,
                           DirectionLanes& out) {
   alignas(64) float lx[kSampleLanes], ly[kSampleLanes], lz[kSampleLanes];

@@ -189,6 +189,12 @@ glm::dmat3 basisAround(const dvec3& n) {
 
 namespace fxt {
 
+namespace detail {
+// Zeros, never written; not `const` and not internal, so the lane code below must load them
+// (splatLanes).
+alignas(64) std::uint32_t kOpaqueLaneZeros[16] = {};
+}  // namespace detail
+
 namespace {
 
 using U32x16 = std::uint32_t __attribute__((vector_size(64)));
@@ -210,6 +216,17 @@ FXT_LANES_INLINE U32x16 loadLanes(const std::uint32_t* p) {
   return v;
 }
 FXT_LANES_INLINE void storeLanes(std::uint32_t* p, const U32x16& v) { std::memcpy(p, &v, sizeof v); }
+
+// One value in every lane, added to zeros the optimizer cannot see (a global it must read).
+// Where 16 lanes are two registers (AVX2), GCC folds arithmetic on a lane-uniform vector to
+// scalar code and then rebuilds the vector with 16 scalar stores and narrower loads, each load a
+// failed store forward: 106 ns a batch of 16 Owen-Sobol points on an AMD EPYC (bench/README.md).
+// A broadcast added to a loaded vector stays in registers on every clone.
+FXT_LANES_INLINE U32x16 splatLanes(std::uint32_t value) {
+  U32x16 zero;
+  std::memcpy(&zero, detail::kOpaqueLaneZeros, sizeof zero);
+  return zero + value;
+}
 
 FXT_LANES_INLINE U32x16 hash32Lanes(const U32x16& in) {
   U32x16 x = in;
@@ -263,15 +280,19 @@ FXT_LANES_INLINE U32x16 sobolDim1Reversed(const U32x16& index) {
   return x;
 }
 
-FXT_LANES_INLINE void owenSobol2Lanes(const U32x16& seed, const U32x16& index, SampleBits& out) {
+// The two dimensions from an index's scramble and the dimensions' seeds.
+FXT_LANES_INLINE void owenSobol2Lanes(const U32x16& seed, const U32x16& seed0, const U32x16& seed1,
+                                      const U32x16& index, SampleBits& out) {
   const U32x16 shuffled = owenScrambleLanes(index, seed);
   // owenScramble(bits, s) = reverse(laineKarras(reverse(bits), s)), and both dimensions end
   // in a bit reversal (dimension 0 is the van der Corput sequence: sobolBits(x, 0) =
   // reverse(x)), so the two reversals in a row cancel.
-  const U32x16 seed0 = hashCombineLanes(seed, U32x16{} + 1u);
-  const U32x16 seed1 = hashCombineLanes(seed, U32x16{} + 2u);
   storeLanes(out.u[0], reverseBitsLanes(laineKarrasLanes(shuffled, seed0)));
   storeLanes(out.u[1], reverseBitsLanes(laineKarrasLanes(sobolDim1Reversed(shuffled), seed1)));
+}
+
+FXT_LANES_INLINE void owenSobol2Lanes(const U32x16& seed, const U32x16& index, SampleBits& out) {
+  owenSobol2Lanes(seed, hashCombineLanes(seed, U32x16{} + 1u), hashCombineLanes(seed, U32x16{} + 2u), index, out);
 }
 
 FXT_LANES_INLINE void random2Lanes(const U32x16& seed, const U32x16& index, SampleBits& out) {
@@ -302,7 +323,7 @@ FXT_LANES_INLINE void roundLanes(const std::uint32_t* seeds, int sequences, int 
 FXT_LANES_INLINE void splitLanes(std::uint32_t seedA, std::uint32_t firstA, std::uint32_t seedB,
                                  std::uint32_t firstB, int split, U32x16& seed, U32x16& index) {
   const U32x16 inA = kIota < static_cast<std::uint32_t>(split);  // all ones where true
-  seed = (inA & seedA) | (~inA & seedB);
+  seed = (inA & splatLanes(seedA)) | (~inA & splatLanes(seedB));
   index = (inA & (kIota + firstA)) | (~inA & (kIota - static_cast<std::uint32_t>(split) + firstB));
 }
 
@@ -315,7 +336,8 @@ void owenSobol2(const SampleLanes& lanes, SampleBits& out) {
 
 FXT_LANES_CLONES
 void owenSobol2(std::uint32_t seed, std::uint32_t first, SampleBits& out) {
-  owenSobol2Lanes(U32x16{} + seed, kIota + first, out);
+  owenSobol2Lanes(splatLanes(seed), splatLanes(hashCombine(seed, 1u)), splatLanes(hashCombine(seed, 2u)),
+                  kIota + first, out);
 }
 
 FXT_LANES_CLONES
@@ -355,7 +377,7 @@ void random2(const SampleLanes& lanes, SampleBits& out) {
 
 FXT_LANES_CLONES
 void random2(std::uint32_t seed, std::uint32_t first, SampleBits& out) {
-  random2Lanes(U32x16{} + seed, kIota + first, out);
+  random2Lanes(splatLanes(seed), kIota + first, out);
 }
 
 namespace {

@@ -79,9 +79,11 @@ AoFixture& fixture() {
 }
 
 // A bare loop over the recorded rays, `Width` rays of one point to a query (1: rtcOccluded1).
-// Returns the rays blocked (the same count whatever the width: the same rays).
+// Returns the rays blocked (the same count whatever the width: the same rays). Against the scene
+// the integrator queries (frozen at the shutter center), or `scene`.
 template <int Width>
-std::size_t bareOccluded(const AoFixture& f) {
+std::size_t bareOccluded(const AoFixture& f, RTCScene scene = nullptr) {
+  if (!scene) scene = f.rays->handle(f.scene.shutter.center);
   const float time = f.rays->embreeTime(f.scene.shutter.center);
   std::atomic<std::size_t> blocked{0};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, f.points(), 16), [&](const auto& r) {
@@ -95,7 +97,7 @@ std::size_t bareOccluded(const AoFixture& f) {
         if constexpr (Width == 1) {
           const float* d = dirs + 3 * first;
           RTCRay ray{o[0], o[1], o[2], 0.0f, d[0], d[1], d[2], time, float(kRadius), ~0u, 0, 0};
-          rtcOccluded1(f.rays->handle(), &ctx, &ray);
+          rtcOccluded1(scene, &ctx, &ray);
           local += ray.tfar < 0.0f;
         } else {
           using Packet = std::conditional_t<Width == 8, RTCRay8, RTCRay16>;
@@ -110,9 +112,9 @@ std::size_t bareOccluded(const AoFixture& f) {
             valid[k] = -1;
           }
           if constexpr (Width == 8) {
-            rtcOccluded8(valid, f.rays->handle(), &ctx, &packet);
+            rtcOccluded8(valid, scene, &ctx, &packet);
           } else {
-            rtcOccluded16(valid, f.rays->handle(), &ctx, &packet);
+            rtcOccluded16(valid, scene, &ctx, &packet);
           }
           for (int k = 0; k < Width; ++k) local += packet.tfar[k] < 0.0f;
         }
@@ -157,6 +159,13 @@ void AoRaysVsBare(benchmark::State& state) {
     bare1 = n / w.seconds();
   }
   FXT_CHECK_EQ(blocked8, blocked16);
+  {
+    // The same rays against the moving scene at the same time (what the integrator queried
+    // before the frozen center scene): Embree's motion path, for the record.
+    Stopwatch w;
+    FXT_CHECK_EQ(bareOccluded<8>(f, f.rays->movingHandle()), blocked8);
+    state.counters["bare8_moving_rays/s"] = n / w.seconds();
+  }
   const double it = static_cast<double>(state.iterations());
   state.counters["integrator_rays/s"] = integrator / it;
   state.counters["bare8_rays/s"] = bare8 / it;

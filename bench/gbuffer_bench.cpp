@@ -48,7 +48,7 @@ void BareEmbree(benchmark::State& state, const std::string& name) {
           rh.ray.time = time;
           rh.ray.mask = ~0u;
           rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-          rtcIntersect1(f.rays->handle(), &ctx, &rh);
+          rtcIntersect1(f.rays->handle(f.scene.shutter.center), &ctx, &rh);
           local += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
         }
       }

@@ -82,8 +82,8 @@ void SplitBvhRays(benchmark::State& state, const std::string& name) {
         for (int x = 0; x < kWidth; ++x) {
           const Ray r = camera.ray(x + 0.5, y + 0.5);
           const float time = randomTime(x, y);
-          const float near = trace(stillRays.handle(), r, time, kInfinity);
-          const float nearest = trace(movingRays.handle(), r, time, near);
+          const float near = trace(stillRays.movingHandle(), r, time, kInfinity);
+          const float nearest = trace(movingRays.movingHandle(), r, time, near);
           local += nearest < kInfinity;
         }
       }
@@ -104,7 +104,7 @@ void BvhRays(benchmark::State& state, const std::string& name, Build build) {
       unsigned local = 0;
       for (int y = rows.begin(); y < rows.end(); ++y) {
         for (int x = 0; x < kWidth; ++x) {
-          local += trace(f.rays->handle(), camera.ray(x + 0.5, y + 0.5), randomTime(x, y), kInfinity) < kInfinity;
+          local += trace(f.rays->movingHandle(), camera.ray(x + 0.5, y + 0.5), randomTime(x, y), kInfinity) < kInfinity;
         }
       }
       hits += local;

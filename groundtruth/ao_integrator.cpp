@@ -42,7 +42,7 @@ std::uint32_t AmbientOcclusionIntegrator::pixelSeed(std::uint32_t seed, int x, i
 AoEstimate AmbientOcclusionIntegrator::estimate(const dvec3& position, const dvec3& normal,
                                                 std::uint32_t pointSeed, std::uint64_t* rays) const {
   AoEstimator estimator(settings_);
-  RayPacket packet(rays_, queryFor(occlusionOnly_), packetWidth_);
+  RayPacket packet(rays_, rays_.scene().shutter.center, queryFor(occlusionOnly_), packetWidth_);
   packet.setOrigin(vec3(position + normal * rayOffset(position)), rays_.embreeTime(rays_.scene().shutter.center),
                    estimator.maxDistance());
   std::uint64_t traced = 0;
@@ -108,7 +108,7 @@ AoResult AmbientOcclusionIntegrator::render(const Image& gbuffer) const {
       tbb::blocked_range2d<int>(0, tilesY, 1, 0, tilesX, 1), [&](const tbb::blocked_range2d<int>& r) {
         // Per task: the estimator's scratch and one packet, reused for every pixel.
         AoEstimator estimator(settings_);
-        RayPacket packet(rays_, queryFor(occlusionOnly_), packetWidth_);
+        RayPacket packet(rays_, rays_.scene().shutter.center, queryFor(occlusionOnly_), packetWidth_);
         AoEstimate e;
         std::uint64_t traced = 0;
         auto trace = [&](const DirectionLanes& directions, int count, float* distances) {

@@ -16,7 +16,7 @@
 namespace fxt {
 
 // Bumped whenever ground-truth code changes the numbers it produces.
-inline constexpr const char* kGroundTruthVersion = "gt-5";
+inline constexpr const char* kGroundTruthVersion = "gt-6";
 
 class GroundTruthCache {
  public:

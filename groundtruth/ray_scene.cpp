@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "core/error.h"
@@ -54,6 +55,15 @@ RTCScene buildMeshScene(RTCDevice device, const Mesh& mesh) {
   return scene;
 }
 
+// The exact affine matrix, no decomposition round trip.
+void setStaticTransform(RTCGeometry geom, const dmat4& toWorld) {
+  const glm::mat4 m(toWorld);
+  float xfm[12];
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 3; ++r) xfm[c * 3 + r] = m[c][r];
+  rtcSetGeometryTransform(geom, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
+}
+
 void bounds(const Mesh& mesh, dvec3& lo, dvec3& hi) {
   lo = dvec3(std::numeric_limits<double>::max());
   hi = -lo;
@@ -99,12 +109,7 @@ RayScene::RayScene(const Scene& scene, EmbreeDevice& device) : scene_(scene), de
     const dmat4 center = scene.worldTransform(inst.node, scene.shutter.center);
     centerFrames_.push_back({center, glm::inverse(center)});
     if (steps.steps.size() == 1) {
-      // Static: the exact affine matrix, no decomposition round trip.
-      const glm::mat4 m(center);
-      float xfm[12];
-      for (int c = 0; c < 4; ++c)
-        for (int r = 0; r < 3; ++r) xfm[c * 3 + r] = m[c][r];
-      rtcSetGeometryTransform(geom, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
+      setStaticTransform(geom, center);
     } else {
       for (std::size_t k = 0; k < steps.steps.size(); ++k) {
         const RTCQuaternionDecomposition q = toEmbree(steps.steps[k]);
@@ -119,11 +124,29 @@ RayScene::RayScene(const Scene& scene, EmbreeDevice& device) : scene_(scene), de
   }
   rtcCommitScene(top_);
   device.check("building the scene BVH");
+  center_ = top_;
+  const bool anyMoving = std::any_of(motion_.begin(), motion_.end(), [](const MotionSteps& m) { return m.steps.size() > 1; });
+  if (anyMoving) {
+    center_ = rtcNewScene(device.handle());
+    rtcSetSceneFlags(center_, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(center_, RTC_BUILD_QUALITY_HIGH);
+    for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+      RTCGeometry geom = rtcNewGeometry(device.handle(), RTC_GEOMETRY_TYPE_INSTANCE);
+      rtcSetGeometryInstancedScene(geom, meshScenes_[static_cast<std::size_t>(scene.instances[i].mesh)]);
+      setStaticTransform(geom, centerFrames_[i].toWorld);
+      rtcCommitGeometry(geom);
+      rtcAttachGeometryByID(center_, geom, static_cast<unsigned>(i));
+      rtcReleaseGeometry(geom);
+    }
+    rtcCommitScene(center_);
+    device.check("building the scene BVH at the shutter center");
+  }
   native16_ = rtcGetDeviceProperty(device.handle(), RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED) != 0;
   buildSeconds_ = watch.seconds();
 }
 
 RayScene::~RayScene() {
+  if (center_ && center_ != top_) rtcReleaseScene(center_);
   if (top_) rtcReleaseScene(top_);
   for (RTCScene s : meshScenes_) rtcReleaseScene(s);
 }
@@ -163,7 +186,7 @@ std::optional<RayHit> RayScene::intersect(const dvec3& origin, const dvec3& dire
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(top_, &context, &rh);
+  rtcIntersect1(handle(frameTime), &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   RayHit hit;
   hit.distance = rh.ray.tfar;
@@ -191,7 +214,7 @@ bool RayScene::occluded(const dvec3& origin, const dvec3& direction, double fram
   ray.mask = ~0u;
   ray.id = 0;
   ray.flags = 0;
-  rtcOccluded1(top_, &context, &ray);
+  rtcOccluded1(handle(frameTime), &context, &ray);
   return ray.tfar < 0.0f;  // Embree sets tfar to -inf on a hit
 }
 
@@ -199,8 +222,8 @@ bool RayScene::occluded(const dvec3& origin, const dvec3& direction, double fram
 
 namespace fxt {
 
-RayPacket::RayPacket(const RayScene& rays, Query query, int width)
-    : RayPacket(rays.handle(), rays.native16(), query, width) {}
+RayPacket::RayPacket(const RayScene& rays, double frameTime, Query query, int width)
+    : RayPacket(rays.handle(frameTime), rays.native16(), query, width) {}
 
 RayPacket::RayPacket(RTCScene scene, bool native16, Query query, int width)
     : scene_(scene), query_(query), width_(width) {

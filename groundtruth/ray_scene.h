@@ -1,6 +1,7 @@
 // The scene in Embree: one child BVH per mesh, placed by instances. Static nodes get one
 // transform; moving nodes get the time steps planMotionSteps chose over the shutter, and rays
 // carry their frame time. Queries take frame time t; the mapping to Embree's [0, 1] is here.
+// Queries at the shutter center (the G-buffer, the AO truth) meet the scene frozen there.
 #pragma once
 
 #include <embree3/rtcore.h>
@@ -56,7 +57,17 @@ class RayScene {
   // sceneContentHash(scene()), made on first use and kept: it reads every vertex and texel, and
   // each truth's cache key starts with it (the scene cannot change under its BVH).
   [[nodiscard]] const std::string& contentHash() const;
-  [[nodiscard]] RTCScene handle() const { return top_; }
+  // The Embree scene that answers queries at frame time t: the moving one, or at exactly the
+  // shutter center the same meshes placed once by their exact center transforms. Embree's
+  // motion path (time-step bounds, a quaternion blend per ray) cost 2.7x the time of a static
+  // instance per AO ray on suzanne (bench/README.md), and the center is where the frame's
+  // G-buffer and AO are defined; hit points were already placed by the exact center matrix.
+  [[nodiscard]] RTCScene handle(double frameTime) const {
+    return frameTime == scene_.shutter.center ? center_ : top_;
+  }
+  // The moving scene, for any frame time.
+  [[nodiscard]] RTCScene movingHandle() const { return top_; }
+  [[nodiscard]] bool hasFrozenCenter() const { return center_ != top_; }
   [[nodiscard]] float embreeTime(double frameTime) const;
   [[nodiscard]] double buildSeconds() const { return buildSeconds_; }
 
@@ -67,6 +78,7 @@ class RayScene {
   std::vector<MotionSteps> motion_;
   std::vector<InstanceFrame> centerFrames_;  // at the shutter center, for every instance
   RTCScene top_ = nullptr;
+  RTCScene center_ = nullptr;  // top_ itself when nothing moves
   double buildSeconds_ = 0.0;
   bool native16_ = false;
   mutable std::once_flag hashOnce_;
@@ -83,7 +95,8 @@ class RayPacket {
     Occluded,  // rtcOccluded: a hit within [0, tfar] reads 0, none +inf
     Distance,  // rtcIntersect: the first hit's distance in [0, tfar], or +inf
   };
-  RayPacket(const RayScene& rays, Query query, int width = 0);
+  // Against `rays` as it stands at frame time t (RayScene::handle).
+  RayPacket(const RayScene& rays, double frameTime, Query query, int width = 0);
   // Against any committed Embree scene (`native16`: the device has 16-wide packets).
   RayPacket(RTCScene scene, bool native16, Query query, int width = 0);
 

@@ -111,5 +111,44 @@ TEST(RayScene, RaysAtShutterTimesHitTheMovingObjectWhereItTrulyIs) {
   }
 }
 
+TEST(RayScene, QueriesAtTheShutterCenterMeetTheSceneFrozenThere) {
+  // A spinning, sliding box: at the shutter center queries go to a static scene of the exact
+  // center transforms (no motion path), elsewhere to the moving one; both place the box where
+  // the center matrix puts it, and a scene with nothing moving keeps one Embree scene.
+  Scene scene = sceneFromJson(R"({"resolution": [32, 32], "effects": ["ao", "motion_blur"],
+    "shutter": {"center": 0.5, "exposure": 1.0},
+    "camera": {"position": [0, 0, 10], "look_at": [0, 0, 0]},
+    "objects": [{"name": "box", "shape": "box", "size": [1, 1, 1],
+                 "motion": {"linear_velocity": [0.4, 0, 0], "angular_velocity_deg": [0, 0, 90]}}]})");
+  EmbreeDevice device;
+  const RayScene rays(scene, device);
+  ASSERT_GT(rays.motion(0).steps.size(), 1u);
+  EXPECT_TRUE(rays.hasFrozenCenter());
+  EXPECT_NE(rays.handle(0.5), rays.movingHandle());
+  EXPECT_EQ(rays.handle(0.25), rays.movingHandle());
+  const dmat4 center = scene.worldTransform(scene.instances[0].node, 0.5);
+  for (int i = 0; i < 64; ++i) {
+    // Rays down the z axis at points spread over the box's top face, as placed at the center.
+    const dvec3 local(-0.45 + 0.9 * (i % 8) / 7.0, -0.45 + 0.9 * (i / 8) / 7.0, 0.5);
+    const dvec3 top(center * dvec4(local, 1.0));
+    const dvec3 origin(top.x, top.y, 5.0);
+    const auto frozen = rays.intersect(origin, {0, 0, -1}, 0.5);
+    ASSERT_TRUE(frozen.has_value()) << i;
+    EXPECT_NEAR(frozen->distance, 5.0 - top.z, 1e-5) << i;
+    EXPECT_EQ(frozen->instance, 0);
+    // The moving scene at (nearly) the same time agrees to its motion steps' tolerance.
+    const auto moving = rays.intersect(origin, {0, 0, -1}, 0.5 + 1e-9);
+    ASSERT_TRUE(moving.has_value()) << i;
+    EXPECT_NEAR(moving->distance, frozen->distance, 1e-3) << i;
+    EXPECT_EQ(rays.occluded(origin, {0, 0, -1}, 0.5, 0.0f, 10.0f), true);
+  }
+
+  Scene still = scene;
+  still.shutter.exposure = 0.0;
+  const RayScene stillRays(still, device);
+  EXPECT_FALSE(stillRays.hasFrozenCenter());
+  EXPECT_EQ(stillRays.handle(0.5), stillRays.movingHandle());
+}
+
 }  // namespace
 }  // namespace fxt

@@ -22,8 +22,9 @@ std::string aoTruthKeyOf(const std::string& sceneHash, const AoSettings& setting
                          AoReference reference);
 
 // Bumped whenever the height-field reference changes the numbers it produces (on top of
-// kGroundTruthVersion). hf-2: Embree's non-robust traversal of its quads.
-inline constexpr const char* kHeightFieldVersion = "hf-2";
+// kGroundTruthVersion). hf-2: Embree's non-robust traversal of its quads; hf-3: the quads as
+// triangle pairs.
+inline constexpr const char* kHeightFieldVersion = "hf-3";
 
 struct AoTruth {
   AoResult result;

@@ -339,15 +339,26 @@ HeightFieldMesh::HeightFieldMesh(const Image& gbuffer, const PinholeCamera& came
   // Not RTC_SCENE_FLAG_ROBUST: its conservative traversal cost 1.3x the time per ray here,
   // and on these planar quads with shared vertices it changed no pixel (bench/README.md).
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
-  RTCGeometry geom = rtcNewGeometry(device_.handle(), RTC_GEOMETRY_TYPE_QUAD);
+  // Handed to Embree as triangle pairs, split as its quads are ((v0, v1, v3) and (v2, v3,
+  // v1)): its triangle intersector took 0.85x the time of its quad one over the same surfaces
+  // on an AMD EPYC (AVX2), and the images differ by float rounding where a ray meets an edge
+  // (bench/README.md). A quad that is a triangle (its last vertex twice) is one.
+  std::vector<unsigned> tris;
+  tris.reserve(quads.size() / 4 * 6);
+  for (std::size_t q = 0; q < quads_; ++q) {
+    const unsigned* c = &quads[4 * q];
+    tris.insert(tris.end(), {c[0], c[1], c[3]});
+    if (c[2] != c[3]) tris.insert(tris.end(), {c[2], c[3], c[1]});
+  }
+  RTCGeometry geom = rtcNewGeometry(device_.handle(), RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                          3 * sizeof(float), vertices.size() / 3));
-  auto* i = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4,
-                                                            4 * sizeof(unsigned), quads_));
+  auto* i = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                            3 * sizeof(unsigned), tris.size() / 3));
   device_.check("allocating the height-field mesh");
   FXT_CHECK(v != nullptr && i != nullptr);
   std::copy(vertices.begin(), vertices.end(), v);
-  std::copy(quads.begin(), quads.end(), i);
+  std::copy(tris.begin(), tris.end(), i);
   rtcCommitGeometry(geom);
   rtcAttachGeometry(scene_, geom);
   rtcReleaseGeometry(geom);

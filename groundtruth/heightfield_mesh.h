@@ -1,4 +1,4 @@
-// The height field of heightfield_ao.h as Embree quads, so its rays are traced instead of
+// The height field of heightfield_ao.h as Embree triangles, so its rays are traced instead of
 // marched. The occluder is, in every pixel's view frustum, the space behind that pixel's
 // tangent plane by more than its ray offset. Its boundary is each pixel's plane across its
 // frustum (a quad through the four corner rays) and, on the side planes between neighbours,
@@ -27,7 +27,8 @@ class HeightFieldMesh {
 
   [[nodiscard]] RTCScene handle() const { return scene_; }
   [[nodiscard]] bool native16() const { return native16_; }
-  // Embree quads (a triangle is a quad with its last vertex twice).
+  // The boundary's quads (a triangle is a quad with its last vertex twice), traced as
+  // triangle pairs.
   [[nodiscard]] std::size_t quads() const { return quads_; }
 
  private:

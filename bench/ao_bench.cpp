@@ -278,8 +278,31 @@ void AoToStderr(benchmark::State& state, AoSampler sampler) {
   state.counters["max_stderr"] = ses.back();
 }
 
+// One batch of 16 directions on one thread: the integrator's own work per 16 rays, apart from
+// Embree. (In the AVX2 clone a lane-uniform seed once cost 106 ns a batch of failed store
+// forwards; core/sampling.cpp's splatLanes.)
+void SampleBatch(benchmark::State& state) {
+  SampleBits bits{};
+  DirectionLanes directions{};
+  const glm::mat3 basis(basisAround(glm::normalize(dvec3(0.3, 0.5, 0.8))));
+  std::uint32_t batch = 0;
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      owenSobol2(0x9e3779b9u + (batch >> 5), (batch & 31u) * 16u, bits);
+    } else {
+      bits.u[0][0] = batch, bits.u[1][0] = batch * 0x85ebca6bu;
+      hemisphereDirections(HemisphereMap::Cosine, bits, basis, directions);
+    }
+    benchmark::DoNotOptimize(bits);
+    benchmark::DoNotOptimize(directions);
+    ++batch;
+  }
+  state.SetItemsProcessed(state.iterations() * kSampleLanes);
+}
+
 // (packet width: 0 = native, 8, 16; single-ray loop too)
 BENCHMARK(AoRaysVsBare)->Args({0, 1})->Args({8, 0})->Args({16, 0})->Unit(benchmark::kSecond)->UseRealTime()->Iterations(3);
+BENCHMARK(SampleBatch)->ArgName("directions")->Arg(0)->Arg(1);
 BENCHMARK(HeightFieldVsTruth)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(AoToStderr, owen_sobol, AoSampler::OwenSobol)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(AoToStderr, random, AoSampler::Random)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);

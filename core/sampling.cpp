@@ -192,7 +192,7 @@ namespace fxt {
 namespace detail {
 // Zeros, never written; not `const` and not internal, so the lane code below must load them
 // (splatLanes).
-alignas(64) std::uint32_t kOpaqueLaneZeros[16] = {};
+alignas(64) std::uint32_t opaqueLaneZeros[16] = {};
 }  // namespace detail
 
 namespace {
@@ -224,7 +224,7 @@ FXT_LANES_INLINE void storeLanes(std::uint32_t* p, const U32x16& v) { std::memcp
 // A broadcast added to a loaded vector stays in registers on every clone.
 FXT_LANES_INLINE U32x16 splatLanes(std::uint32_t value) {
   U32x16 zero;
-  std::memcpy(&zero, detail::kOpaqueLaneZeros, sizeof zero);
+  std::memcpy(&zero, detail::opaqueLaneZeros, sizeof zero);
   return zero + value;
 }
 

@@ -59,7 +59,7 @@ class RayScene {
   [[nodiscard]] const std::string& contentHash() const;
   // The Embree scene that answers queries at frame time t: the moving one, or at exactly the
   // shutter center the same meshes placed once by their exact center transforms. Embree's
-  // motion path (time-step bounds, a quaternion blend per ray) cost 2.7x the time of a static
+  // motion path (time-step bounds, a quaternion blend per ray) cost 2.3-2.9x the time of a static
   // instance per AO ray on suzanne (bench/README.md), and the center is where the frame's
   // G-buffer and AO are defined; hit points were already placed by the exact center matrix.
   [[nodiscard]] RTCScene handle(double frameTime) const {

@@ -140,7 +140,7 @@ TEST(RayScene, QueriesAtTheShutterCenterMeetTheSceneFrozenThere) {
     const auto moving = rays.intersect(origin, {0, 0, -1}, 0.5 + 1e-9);
     ASSERT_TRUE(moving.has_value()) << i;
     EXPECT_NEAR(moving->distance, frozen->distance, 1e-3) << i;
-    EXPECT_EQ(rays.occluded(origin, {0, 0, -1}, 0.5, 0.0f, 10.0f), true);
+    EXPECT_TRUE(rays.occluded(origin, {0, 0, -1}, 0.5, 0.0f, 10.0f));
   }
 
   Scene still = scene;

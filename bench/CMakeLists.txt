@@ -14,3 +14,7 @@ target_link_libraries(fxtruth_bench PRIVATE fxtruth::effects)
 
 # AO shaders on lavapipe against their C++ twins (effects/ao/).
 target_sources(fxtruth_bench PRIVATE ao_effect_bench.cpp)
+
+# The metrics' separable filters (metrics/).
+target_sources(fxtruth_bench PRIVATE metrics_bench.cpp)
+target_link_libraries(fxtruth_bench PRIVATE fxtruth::metrics)

@@ -18,3 +18,6 @@ add_library(fxtruth::metrics ALIAS fxtruth_metrics)
 target_link_libraries(fxtruth_metrics
   PUBLIC fxtruth::core
   PRIVATE TBB::tbb fxtruth_warnings)
+# The filters' clones (AVX2, AVX-512) must round as the scalar code does: no fused multiply-adds,
+# and vectorized at -O2 (whose "very cheap" cost model leaves loops of unknown length scalar).
+set_source_files_properties(separable_filter.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fvect-cost-model=dynamic")

@@ -18,34 +18,68 @@ int source(int p, int n, Border border) {
   return border == Border::kClampToEdge ? std::clamp(p, 0, n - 1) : -1;
 }
 
-// Along x: the interior accumulates tap by tap over the whole row (independent adds that
-// vectorize, rather than one long dependent sum per pixel); the few border pixels go one by
-// one. Both add the taps in the same order, so the result does not depend on the path.
+// The inner loop of both passes: out[j] = sum over taps t of k[t] * rows[t][j], j < n, the
+// taps added in order from 0. Sixteen outputs at a time stay in registers while every tap is
+// added (a sum over a whole row, re-read and re-written per tap, was load-bound). One clone
+// per instruction set, picked when the program is loaded; the file is built without FMA
+// contraction (CMakeLists.txt), so every clone rounds each multiply and add as scalar code
+// does: the same bits on any machine and in every path.
+#if defined(__SANITIZE_THREAD__)
+#define FXT_FILTER_CLONES
+#else
+#define FXT_FILTER_CLONES __attribute__((target_clones("default", "avx2", "avx512f")))
+#endif
+
+// out[j] = sum over taps t of k[t] * rows[t][j].
+template <typename T>
+[[gnu::always_inline]] inline void weightedSumsOf(T* __restrict out, const T* const* rows, std::span<const double> k,
+                                                  std::size_t n) {
+  constexpr std::size_t kBlock = 16;
+  std::size_t j = 0;
+  for (; j + kBlock <= n; j += kBlock) {
+    double sum[kBlock] = {};
+    for (std::size_t t = 0; t < k.size(); ++t) {
+      const T* src = rows[t] + j;
+      for (std::size_t b = 0; b < kBlock; ++b) sum[b] += k[t] * static_cast<double>(src[b]);
+    }
+    for (std::size_t b = 0; b < kBlock; ++b) out[j + b] = static_cast<T>(sum[b]);
+  }
+  for (; j < n; ++j) {
+    double sum = 0.0;
+    for (std::size_t t = 0; t < k.size(); ++t) sum += k[t] * static_cast<double>(rows[t][j]);
+    out[j] = static_cast<T>(sum);
+  }
+}
+FXT_FILTER_CLONES void weightedSums(float* __restrict out, const float* const* rows, std::span<const double> k,
+                                    std::size_t n) {
+  weightedSumsOf(out, rows, k, n);
+}
+FXT_FILTER_CLONES void weightedSums(double* __restrict out, const double* const* rows, std::span<const double> k,
+                                    std::size_t n) {
+  weightedSumsOf(out, rows, k, n);
+}
+
+// Along x: the interior (every tap inside the row) goes through weightedSums, 16 pixels at a
+// time; the few border pixels one by one. Both add the taps in the same order, so the result
+// does not depend on the path.
 template <typename T>
 void horizontalPass(std::span<const T> in, std::span<T> out, int width, int height,
                     std::span<const double> k, Border border) {
   const int r = static_cast<int>(k.size() / 2);
   const auto w = static_cast<std::size_t>(width);
   tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
-    std::vector<double> acc(w);
+    std::vector<const T*> shifted(k.size());
     for (int y = rows.begin(); y != rows.end(); ++y) {
       const T* src = in.data() + static_cast<std::size_t>(y) * w;
       T* dst = out.data() + static_cast<std::size_t>(y) * w;
       // Interior [begin, end): every tap of x lands inside the row.
       const int begin = std::min(r, width);
       const int end = std::max(begin, width - r);
-      std::fill(acc.begin(), acc.end(), 0.0);
-      for (int i = 0; i <= 2 * r; ++i) {
-        const double weight = k[static_cast<std::size_t>(i)];
-        for (int x = begin; x < end; ++x) {
-          acc[static_cast<std::size_t>(x)] += weight * static_cast<double>(src[x + i - r]);
-        }
-      }
+      // Tap t of pixel x reads x + t - r: the taps' rows are the source shifted by one each.
+      for (std::size_t t = 0; t < k.size(); ++t) shifted[t] = src + begin + static_cast<int>(t) - r;
+      if (begin < end) weightedSums(dst + begin, shifted.data(), k, static_cast<std::size_t>(end - begin));
       for (int x = 0; x < width; ++x) {
-        if (x >= begin && x < end) {
-          dst[x] = static_cast<T>(acc[static_cast<std::size_t>(x)]);
-          continue;
-        }
+        if (x >= begin && x < end) continue;
         double sum = 0.0;
         for (int i = -r; i <= r; ++i) {
           const int sx = source(x + i, width, border);
@@ -57,26 +91,23 @@ void horizontalPass(std::span<const T> in, std::span<T> out, int width, int heig
   });
 }
 
-// Along y: each output row is a weighted sum of whole input rows, accumulated row by row so
-// the inner loop runs over contiguous memory.
+// Along y: each output row is a weighted sum of whole input rows (an edge row repeated, or a
+// row of zeros, past the border), so the inner loop runs over contiguous memory.
 template <typename T>
 void verticalPass(std::span<const T> in, std::span<T> out, int width, int height,
                   std::span<const double> k, Border border) {
   const int r = static_cast<int>(k.size() / 2);
   const auto w = static_cast<std::size_t>(width);
+  const std::vector<T> zeros(border == Border::kZero ? w : 0);
   tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
-    std::vector<double> acc(w);
+    std::vector<const T*> taps(k.size());
     for (int y = rows.begin(); y != rows.end(); ++y) {
-      std::fill(acc.begin(), acc.end(), 0.0);
+      // (A zero tap adds +0 to a sum that starts at +0: the same bits as leaving it out.)
       for (int i = -r; i <= r; ++i) {
         const int sy = source(y + i, height, border);
-        if (sy < 0) continue;
-        const double weight = k[static_cast<std::size_t>(i + r)];
-        const T* src = in.data() + static_cast<std::size_t>(sy) * w;
-        for (std::size_t x = 0; x < w; ++x) acc[x] += weight * static_cast<double>(src[x]);
+        taps[static_cast<std::size_t>(i + r)] = sy < 0 ? zeros.data() : in.data() + static_cast<std::size_t>(sy) * w;
       }
-      T* dst = out.data() + static_cast<std::size_t>(y) * w;
-      for (std::size_t x = 0; x < w; ++x) dst[x] = static_cast<T>(acc[x]);
+      weightedSums(out.data() + static_cast<std::size_t>(y) * w, taps.data(), k, w);
     }
   });
 }

@@ -128,16 +128,13 @@ void Integrator(benchmark::State& state, const std::string& name) {
   state.counters["still"] = double(stats.stillPixels) / kPixels;
 }
 
-// A moving camera is evaluated at every sample's time: what that costs per sample, moved
-// (`PinholeCamera::at`, the integrator's way: arg 1) or built anew (arg 0, as before).
+// A moving camera is evaluated at every sample's time: what that costs per sample.
 void CameraPerSample(benchmark::State& state, const std::string& name) {
   const Scene scene = loadScene(name);
-  const bool moved = state.range(0) != 0;
-  const PinholeCamera center(scene, scene.shutter.center);
   std::uint32_t i = 0;
   for (auto _ : state) {
     const double t = scene.shutter.open() + scene.shutter.exposure * RandomSequence(1).sample(i++, 0);
-    benchmark::DoNotOptimize(moved ? center.at(scene, t).ray(320.5, 180.5) : PinholeCamera(scene, t).ray(320.5, 180.5));
+    benchmark::DoNotOptimize(PinholeCamera(scene, t).ray(320.5, 180.5));
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
@@ -177,7 +174,7 @@ void registerAll() {
     benchmark::RegisterBenchmark(("MbIntegrator64/" + n).c_str(), Integrator, n)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
   }
-  benchmark::RegisterBenchmark("MbCameraPerSample/suzanne", CameraPerSample, std::string("suzanne"))->Arg(0)->Arg(1);
+  benchmark::RegisterBenchmark("MbCameraPerSample/suzanne", CameraPerSample, std::string("suzanne"));
   for (AoSampler sampler : {AoSampler::OwenSobol, AoSampler::Random}) {
     benchmark::RegisterBenchmark((std::string("MbTimeToStderr0.005/cornell-box/") + toString(sampler)).c_str(),
                                  TimeToStderr, std::string("cornell-box"), sampler)

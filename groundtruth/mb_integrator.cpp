@@ -18,7 +18,7 @@ constexpr std::uint32_t kMotionBlurSalt = 0x6d622d31u;  // "mb-1": pixels' seeds
 }  // namespace
 
 MotionBlurIntegrator::MotionBlurIntegrator(const RayScene& rays, MbSettings settings)
-    : rays_(rays), settings_(settings), centerCamera_(rays.scene(), rays.scene().shutter.center) {
+    : rays_(rays), settings_(settings) {
   settings_.validate();
   const Scene& scene = rays_.scene();
   FXT_CHECK_MSG(!settings_.exposure || *settings_.exposure == scene.shutter.exposure,
@@ -39,10 +39,10 @@ std::uint32_t MotionBlurIntegrator::pixelSeed(std::uint32_t seed, int x, int y) 
 
 Ray MotionBlurIntegrator::cameraRay(double px, double py, double frameTime) const {
   if (fixedCamera_) return fixedCamera_->ray(px, py);
-  // A moving camera is evaluated exactly at each sample's time: its pose, some 10% of a
-  // sample's cost on suzanne (bench/README.md). Interpolating it would save that at the price
-  // of exactness, which is what this integrator is for.
-  return centerCamera_.at(rays_.scene(), frameTime).ray(px, py);
+  // A moving camera is evaluated exactly at each sample's time: about 100 ns a sample, some
+  // 15% of a sample's cost on suzanne (bench/README.md). Interpolating it would save that at
+  // the price of exactness, which is what this integrator is for.
+  return PinholeCamera(rays_.scene(), frameTime).ray(px, py);
 }
 
 vec3 MotionBlurIntegrator::radiance(double px, double py, double frameTime) const {

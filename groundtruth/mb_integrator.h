@@ -64,8 +64,6 @@ class MotionBlurIntegrator {
   MbSettings settings_;
   // The camera when it is static over the shutter: one for every sample, as in the sharp frame.
   std::optional<PinholeCamera> fixedCamera_;
-  // Else the camera at the shutter center, moved to each sample's time (PinholeCamera::at).
-  PinholeCamera centerCamera_;
   // Where moving geometry can be; only with a fixed camera (else every pixel moves).
   std::optional<MotionFootprint> footprint_;
 };

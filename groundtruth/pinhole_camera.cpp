@@ -6,26 +6,17 @@ namespace fxt {
 
 PinholeCamera::PinholeCamera(const Scene& scene, double frameTime) {
   FXT_CHECK_MSG(scene.camera.node >= 0, "scene '{}' has no camera", scene.name);
-  halfWidth_ = 0.5 * scene.resolution.x;
-  halfHeight_ = 0.5 * scene.resolution.y;
-  focal_ = halfHeight_ / std::tan(0.5 * glm::radians(scene.camera.fovYDegrees));
-  minDepth_ = 1e-3 * scene.camera.nearPlane;
-  placeAt(scene.worldTransform(scene.camera.node, frameTime));
-}
-
-PinholeCamera PinholeCamera::at(const Scene& scene, double frameTime) const {
-  PinholeCamera moved = *this;
-  moved.placeAt(scene.worldTransform(scene.camera.node, frameTime));
-  return moved;
-}
-
-void PinholeCamera::placeAt(const dmat4& m) {
+  const dmat4 m = scene.worldTransform(scene.camera.node, frameTime);
   // Only the rigid part: a scaled parent must not change the field of view.
   const dvec3 x = glm::normalize(dvec3(m[0]));
   const dvec3 z = glm::normalize(glm::cross(x, dvec3(m[1])));
   const dvec3 y = glm::cross(z, x);
   axes_ = glm::dmat3(x, y, z);
   position_ = dvec3(m[3]);
+  halfWidth_ = 0.5 * scene.resolution.x;
+  halfHeight_ = 0.5 * scene.resolution.y;
+  focal_ = halfHeight_ / std::tan(0.5 * glm::radians(scene.camera.fovYDegrees));
+  minDepth_ = 1e-3 * scene.camera.nearPlane;
 }
 
 Ray PinholeCamera::ray(double px, double py) const {

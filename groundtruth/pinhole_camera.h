@@ -15,10 +15,6 @@ struct Ray {
 class PinholeCamera {
  public:
   PinholeCamera(const Scene& scene, double frameTime);
-  // The same camera (this one's scene's) at another frame time: only its pose is evaluated
-  // again, the same bits as constructing it there, for a fraction of the cost (the field of
-  // view's tangent alone was a fifth of it), as a moving camera's every sample needs.
-  [[nodiscard]] PinholeCamera at(const Scene& scene, double frameTime) const;
 
   // Ray through image point (px, py) in pixels; pixel (x, y) has its center at (x+.5, y+.5).
   [[nodiscard]] Ray ray(double px, double py) const;
@@ -46,7 +42,6 @@ class PinholeCamera {
 
  private:
   [[nodiscard]] dvec2 toPixels(const dvec3& cameraSpace) const;
-  void placeAt(const dmat4& cameraToWorld);
 
   dvec3 position_;
   glm::dmat3 axes_;  // world-space camera x, y, z (orthonormal)

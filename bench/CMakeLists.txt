@@ -4,6 +4,7 @@ add_executable(fxtruth_bench
   gbuffer_bench.cpp
   ao_bench.cpp
   mb_bench.cpp
+  image_io_bench.cpp
 )
 target_link_libraries(fxtruth_bench PRIVATE fxtruth::groundtruth fxtruth::scenes benchmark::benchmark
                       TBB::tbb fxtruth_warnings)

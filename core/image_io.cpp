@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <bit>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <span>
@@ -212,6 +214,55 @@ float srgbToLinear(float encoded) {
   return std::pow((encoded + 0.055f) / 1.055f, 2.4f);
 }
 
+namespace {
+
+std::uint8_t srgb8Direct(float linear) {
+  return static_cast<std::uint8_t>(std::lround(std::clamp(linearToSrgb(linear), 0.0f, 1.0f) * 255.0f));
+}
+
+// The codes' thresholds (threshold[k]: the smallest float in [0, 1] whose code is at least k,
+// by bisection over the floats' bit patterns, which order non-negative floats as integers),
+// and the code at the start of each of kBuckets equal steps of [0, 1]. The steepest part of
+// the curve (the linear toe, 12.92 * 255 codes per unit) puts at most 0.4 thresholds in a
+// step, so a value's code is its step's or the next: one comparison decides.
+constexpr int kBuckets = 8192;
+struct Srgb8Table {
+  std::array<float, 257> threshold{};  // [256]: past 1, so code 255 never moves on
+  std::array<std::uint8_t, kBuckets + 1> start{};
+};
+
+const Srgb8Table& srgb8Table() {
+  static const Srgb8Table table = [] {
+    Srgb8Table t;
+    for (int k = 1; k < 256; ++k) {
+      std::uint32_t lo = std::bit_cast<std::uint32_t>(0.0f), hi = std::bit_cast<std::uint32_t>(1.0f);
+      while (hi - lo > 1) {  // code(lo) < k <= code(hi)
+        const std::uint32_t mid = lo + (hi - lo) / 2;
+        (srgb8Direct(std::bit_cast<float>(mid)) >= k ? hi : lo) = mid;
+      }
+      t.threshold[static_cast<std::size_t>(k)] = std::bit_cast<float>(hi);
+    }
+    t.threshold[256] = 2.0f;
+    for (int b = 0; b <= kBuckets; ++b) {
+      const std::uint8_t code = srgb8Direct(static_cast<float>(b) / kBuckets);
+      t.start[static_cast<std::size_t>(b)] = code;
+      // At most one threshold inside the step: the one after next lies past its end.
+      FXT_CHECK(code >= 254 || t.threshold[static_cast<std::size_t>(code) + 2] >= static_cast<float>(b + 1) / kBuckets);
+    }
+    return t;
+  }();
+  return table;
+}
+
+}  // namespace
+
+std::uint8_t srgb8(float linear01) {
+  const Srgb8Table& t = srgb8Table();
+  const float x = std::clamp(linear01, 0.0f, 1.0f);
+  const std::uint8_t code = t.start[static_cast<std::size_t>(x * kBuckets)];  // exact: a power of 2
+  return static_cast<std::uint8_t>(code + (x >= t.threshold[static_cast<std::size_t>(code) + 1] ? 1 : 0));
+}
+
 void writePng(const Image& image, const std::vector<std::string>& channels, const fs::path& path,
               const PngToneMap& toneMap) {
   if (channels.size() != 1 && channels.size() != 3) {
@@ -230,9 +281,8 @@ void writePng(const Image& image, const std::vector<std::string>& channels, cons
       v[c] = x;
     }
     for (int c = 0; c < 3; ++c) {
-      const float magenta[3] = {1.0f, 0.0f, 1.0f};
-      float s = bad ? magenta[c] : linearToSrgb(v[c]);
-      rgb[c] = static_cast<std::uint8_t>(std::lround(std::clamp(s, 0.0f, 1.0f) * 255.0f));
+      const std::uint8_t magenta[3] = {255, 0, 255};
+      rgb[c] = bad ? magenta[c] : srgb8(v[c]);
     }
   };
   OIIO::ImageSpec spec(image.width(), image.height(), 3, OIIO::TypeDesc::UINT8);

@@ -5,6 +5,9 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <vector>
+#include <algorithm>
 
 #include "core/error.h"
 #include "core/math.h"
@@ -91,6 +94,29 @@ TEST(Srgb, TransferFunctionRoundTripsAndHitsKnownValues) {
   EXPECT_NEAR(linearToSrgb(0.5f), 0.735357f, 1e-5f);
   EXPECT_NEAR(srgbToLinear(0.5f), 0.214041f, 1e-5f);
   for (float x = 0.0f; x <= 1.0f; x += 0.01f) EXPECT_NEAR(srgbToLinear(linearToSrgb(x)), x, 1e-5f);
+}
+
+TEST(Srgb, EightBitCodesAreTheDirectFormulasBitForBit) {
+  // srgb8 looks the code up among thresholds; it must equal the formula it replaced wherever
+  // the formula can change its answer (around every threshold) and across [0, 1].
+  auto direct = [](float x) { return std::lround(std::clamp(linearToSrgb(x), 0.0f, 1.0f) * 255.0f); };
+  std::vector<float> xs = {0.0f, -0.0f, 1.0f, std::numeric_limits<float>::denorm_min(), 0.0031308f};
+  for (int k = 0; k <= 1 << 20; ++k) xs.push_back(static_cast<float>(k) / static_cast<float>(1 << 20));
+  for (int code = 1; code < 256; ++code) {
+    // The first float of the code, found here by a plain scan of the direct formula upward.
+    float x = srgbToLinear((static_cast<float>(code) - 0.5f) / 255.0f);
+    while (x > 0.0f && direct(x) >= code) x = std::nextafter(x, 0.0f);
+    for (int step = 0; step < 64 && x <= 1.0f; ++step, x = std::nextafter(x, 2.0f)) xs.push_back(x);
+  }
+  int mismatches = 0;
+  for (float x : xs) {
+    if (x < 0.0f || x > 1.0f) continue;
+    if (srgb8(x) != direct(x) && ++mismatches < 5) ADD_FAILURE() << "x = " << x << ": " << int(srgb8(x)) << " vs " << direct(x);
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_EQ(srgb8(0.0f), 0);
+  EXPECT_EQ(srgb8(1.0f), 255);
+  EXPECT_EQ(srgb8(0.5f), 188);  // 0.735357 * 255 = 187.5 rounds up
 }
 
 }  // namespace

@@ -258,7 +258,7 @@ const Srgb8Table& srgb8Table() {
 
 std::uint8_t srgb8(float linear01) {
   const Srgb8Table& t = srgb8Table();
-  const float x = std::clamp(linear01, 0.0f, 1.0f);
+  const float x = linear01 > 0.0f ? std::min(linear01, 1.0f) : 0.0f;  // NaN reads 0
   const std::uint8_t code = t.start[static_cast<std::size_t>(x * kBuckets)];  // exact: a power of 2
   return static_cast<std::uint8_t>(code + (x >= t.threshold[static_cast<std::size_t>(code) + 1] ? 1 : 0));
 }

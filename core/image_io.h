@@ -33,9 +33,9 @@ void writePng(const Image& image, const std::vector<std::string>& channels,
 
 float linearToSrgb(float linear);
 float srgbToLinear(float encoded);
-// The 8-bit sRGB code of a linear value in [0, 1]: exactly lround(linearToSrgb(x) * 255), found
-// among the smallest linear value of each code (computed once) instead of by powf, which was a
-// third of a PNG preview's time.
+// The 8-bit sRGB code of a linear value, clamped to [0, 1] (NaN reads 0): exactly
+// lround(linearToSrgb(x) * 255) there. Looked up among the smallest linear value of each code
+// (computed once) instead of computed by powf, which was a third of a PNG preview's time.
 std::uint8_t srgb8(float linear01);
 
 }  // namespace fxt

@@ -76,8 +76,10 @@ void horizontalPass(std::span<const T> in, std::span<T> out, int width, int heig
       const int begin = std::min(r, width);
       const int end = std::max(begin, width - r);
       // Tap t of pixel x reads x + t - r: the taps' rows are the source shifted by one each.
-      for (std::size_t t = 0; t < k.size(); ++t) shifted[t] = src + begin + static_cast<int>(t) - r;
-      if (begin < end) weightedSums(dst + begin, shifted.data(), k, static_cast<std::size_t>(end - begin));
+      if (begin < end) {  // then begin = r, and tap t's row starts at src + t
+        for (std::size_t t = 0; t < k.size(); ++t) shifted[t] = src + t;
+        weightedSums(dst + begin, shifted.data(), k, static_cast<std::size_t>(end - begin));
+      }
       for (int x = 0; x < width; ++x) {
         if (x >= begin && x < end) continue;
         double sum = 0.0;

@@ -117,6 +117,9 @@ TEST(Srgb, EightBitCodesAreTheDirectFormulasBitForBit) {
   EXPECT_EQ(srgb8(0.0f), 0);
   EXPECT_EQ(srgb8(1.0f), 255);
   EXPECT_EQ(srgb8(0.5f), 188);  // 0.735357 * 255 = 187.5 rounds up
+  EXPECT_EQ(srgb8(-1.0f), 0);
+  EXPECT_EQ(srgb8(7.0f), 255);
+  EXPECT_EQ(srgb8(std::numeric_limits<float>::quiet_NaN()), 0);
 }
 
 }  // namespace

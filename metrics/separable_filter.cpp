@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/error.h"
 
@@ -23,7 +24,8 @@ int source(int p, int n, Border border) {
 // added (a sum over a whole row, re-read and re-written per tap, was load-bound). One clone
 // per instruction set, picked when the program is loaded; the file is built without FMA
 // contraction (CMakeLists.txt), so every clone rounds each multiply and add as scalar code
-// does: the same bits on any machine and in every path.
+// does: the same bits on any machine and in every path (but for which NaN a sum of +Inf and
+// -Inf meeting a NaN pixel keeps, which the compiler's operand order decides).
 #if defined(__SANITIZE_THREAD__)
 #define FXT_FILTER_CLONES
 #else
@@ -120,6 +122,10 @@ std::vector<T> convolve(std::span<const T> in, int width, int height, std::span<
   FXT_CHECK(width > 0 && height > 0);
   FXT_CHECK_EQ(in.size(), static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
   FXT_CHECK(kx.size() % 2 == 1 && ky.size() % 2 == 1);
+  // Finite taps: a tap past a zero border multiplies a row of zeros, which only an infinite
+  // or NaN tap could turn into anything but +0.
+  auto finite = [](double t) { return std::isfinite(t); };
+  FXT_CHECK(std::all_of(kx.begin(), kx.end(), finite) && std::all_of(ky.begin(), ky.end(), finite));
   std::vector<T> tmp(in.size()), out(in.size());
   horizontalPass<T>(in, tmp, width, height, kx, border);
   verticalPass<T>(tmp, out, width, height, ky, border);

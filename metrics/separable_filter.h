@@ -15,7 +15,7 @@ enum class Border {
 };
 
 // out(x, y) = sum_i sum_j kx[i] ky[j] in(x + i - r, y + j - r), r = (taps - 1) / 2 per kernel.
-// Kernels have an odd number of taps, centered. Throws fxt::InvariantError on bad sizes.
+// Kernels have an odd number of finite taps, centered. Throws fxt::InvariantError otherwise.
 // The intermediate and the output have the input's precision: float for FLIP's colour planes,
 // double where a difference of two filtered values must be exact (SSIM's E[x^2] - mu^2).
 std::vector<float> convolveSeparable(std::span<const float> in, int width, int height,

@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include "core/error.h"
 #include "synthetic.h"
 
 namespace fxt::metrics {
@@ -116,6 +118,16 @@ TEST(SeparableFilter, GivesTheBitsOfThePlainLoopsAcrossBlocksAndTails) {
     expectSameBitsAsPlain<double>(w, h, 7);
   }
   expectSameBitsAsPlain<float>(64, 40, 19);  // FLIP's radius 9
+}
+
+TEST(SeparableFilter, RefusesNonFiniteTaps) {
+  // Past a zero border a tap multiplies zeros; an infinite one would make NaN of an edge.
+  const std::vector<double> in(9, 1.0), one{1.0};
+  for (double bad : {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()}) {
+    const std::vector<double> k{bad, 1.0, 0.5};
+    EXPECT_THROW(convolveSeparable(std::span<const double>(in), 3, 3, one, k, Border::kZero), InvariantError);
+    EXPECT_THROW(convolveSeparable(std::span<const double>(in), 3, 3, k, one, Border::kClampToEdge), InvariantError);
+  }
 }
 
 TEST(SeparableFilter, ConvolutionOrientationFollowsTheFormula) {

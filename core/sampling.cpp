@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "core/instruction_set_clones.h"
 
 namespace fxt {
 
@@ -201,15 +202,6 @@ using U32x16 = std::uint32_t __attribute__((vector_size(64)));
 
 #define FXT_LANES_INLINE [[gnu::always_inline]] inline
 
-// One clone per instruction set, picked when the program is loaded (an ifunc resolver). Not
-// under ThreadSanitizer: the resolvers run before its runtime is up and crash in instrumented
-// code (the `tsan` preset), so there every call takes the default clone's code.
-#if defined(__SANITIZE_THREAD__)
-#define FXT_LANES_CLONES
-#else
-#define FXT_LANES_CLONES __attribute__((target_clones("default", "avx2", "avx512f")))
-#endif
-
 FXT_LANES_INLINE U32x16 loadLanes(const std::uint32_t* p) {
   U32x16 v;
   std::memcpy(&v, p, sizeof v);
@@ -329,18 +321,18 @@ FXT_LANES_INLINE void splitLanes(std::uint32_t seedA, std::uint32_t firstA, std:
 
 }  // namespace
 
-FXT_LANES_CLONES
+FXT_INSTRUCTION_SET_CLONES
 void owenSobol2(const SampleLanes& lanes, SampleBits& out) {
   owenSobol2Lanes(loadLanes(lanes.seed), loadLanes(lanes.index), out);
 }
 
-FXT_LANES_CLONES
+FXT_INSTRUCTION_SET_CLONES
 void owenSobol2(std::uint32_t seed, std::uint32_t first, SampleBits& out) {
   owenSobol2Lanes(splatLanes(seed), splatLanes(hashCombine(seed, 1u)), splatLanes(hashCombine(seed, 2u)),
                   kIota + first, out);
 }
 
-FXT_LANES_CLONES
+FXT_INSTRUCTION_SET_CLONES
 void owenSobol2(std::uint32_t seedA, std::uint32_t firstA, std::uint32_t seedB, std::uint32_t firstB, int split,
                 SampleBits& out) {
   U32x16 seed, index;
@@ -348,7 +340,7 @@ void owenSobol2(std::uint32_t seedA, std::uint32_t firstA, std::uint32_t seedB, 
   owenSobol2Lanes(seed, index, out);
 }
 
-FXT_LANES_CLONES
+FXT_INSTRUCTION_SET_CLONES
 void random2(std::uint32_t seedA, std::uint32_t firstA, std::uint32_t seedB, std::uint32_t firstB, int split,
              SampleBits& out) {
   U32x16 seed, index;
@@ -356,26 +348,26 @@ void random2(std::uint32_t seedA, std::uint32_t firstA, std::uint32_t seedB, std
   random2Lanes(seed, index, out);
 }
 
-FXT_LANES_CLONES
+FXT_INSTRUCTION_SET_CLONES
 void owenSobol2(const std::uint32_t* seeds, int sequences, int first, int m, std::uint32_t done, SampleBits& out) {
   U32x16 seed, index;
   roundLanes(seeds, sequences, first, m, done, seed, index);
   owenSobol2Lanes(seed, index, out);
 }
 
-FXT_LANES_CLONES
+FXT_INSTRUCTION_SET_CLONES
 void random2(const std::uint32_t* seeds, int sequences, int first, int m, std::uint32_t done, SampleBits& out) {
   U32x16 seed, index;
   roundLanes(seeds, sequences, first, m, done, seed, index);
   random2Lanes(seed, index, out);
 }
 
-FXT_LANES_CLONES
+FXT_INSTRUCTION_SET_CLONES
 void random2(const SampleLanes& lanes, SampleBits& out) {
   random2Lanes(loadLanes(lanes.seed), loadLanes(lanes.index), out);
 }
 
-FXT_LANES_CLONES
+FXT_INSTRUCTION_SET_CLONES
 void random2(std::uint32_t seed, std::uint32_t first, SampleBits& out) {
   random2Lanes(splatLanes(seed), kIota + first, out);
 }
@@ -433,7 +425,7 @@ FXT_LANES_INLINE void mapLanes(const SampleBits& points, float* lx, float* ly, f
 
 }  // namespace
 
-FXT_LANES_CLONES
+FXT_INSTRUCTION_SET_CLONES
 void hemisphereDirections(HemisphereMap map, const SampleBits& points, const glm::mat3& basis,
                           DirectionLanes& out) {
   alignas(64) float lx[kSampleLanes], ly[kSampleLanes], lz[kSampleLanes];

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/instruction_set_clones.h"
 
 namespace fxt::metrics {
 
@@ -22,17 +23,10 @@ int source(int p, int n, Border border) {
 // The inner loop of both passes: out[j] = sum over taps t of k[t] * rows[t][j], j < n, the
 // taps added in order from 0. Sixteen outputs at a time stay in registers while every tap is
 // added (a sum over a whole row, re-read and re-written per tap, was load-bound). One clone
-// per instruction set, picked when the program is loaded; the file is built without FMA
+// per instruction set (FXT_INSTRUCTION_SET_CLONES); the file is built without FMA
 // contraction (CMakeLists.txt), so every clone rounds each multiply and add as scalar code
 // does: the same bits on any machine and in every path (but for which NaN a sum of +Inf and
 // -Inf meeting a NaN pixel keeps, which the compiler's operand order decides).
-#if defined(__SANITIZE_THREAD__)
-#define FXT_FILTER_CLONES
-#else
-#define FXT_FILTER_CLONES __attribute__((target_clones("default", "avx2", "avx512f")))
-#endif
-
-// out[j] = sum over taps t of k[t] * rows[t][j].
 template <typename T>
 [[gnu::always_inline]] inline void weightedSumsOf(T* __restrict out, const T* const* rows, std::span<const double> k,
                                                   std::size_t n) {
@@ -52,11 +46,11 @@ template <typename T>
     out[j] = static_cast<T>(sum);
   }
 }
-FXT_FILTER_CLONES void weightedSums(float* __restrict out, const float* const* rows, std::span<const double> k,
+FXT_INSTRUCTION_SET_CLONES void weightedSums(float* __restrict out, const float* const* rows, std::span<const double> k,
                                     std::size_t n) {
   weightedSumsOf(out, rows, k, n);
 }
-FXT_FILTER_CLONES void weightedSums(double* __restrict out, const double* const* rows, std::span<const double> k,
+FXT_INSTRUCTION_SET_CLONES void weightedSums(double* __restrict out, const double* const* rows, std::span<const double> k,
                                     std::size_t n) {
   weightedSumsOf(out, rows, k, n);
 }

@@ -14,6 +14,9 @@ endif()
 
 option(FXTRUTH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FXTRUTH_BUILD_BENCH "Build the Google Benchmark harness" ON)
+# Unity builds for the app and the test executables, whose files each repeat the same heavy
+# headers (CLI11, GoogleTest, nlohmann-json): a clean build at -j2 is most of CI's time.
+option(FXTRUTH_UNITY_BUILD "Compile the app's and each test executable's files in batches" ON)
 
 find_package(Threads REQUIRED)
 find_package(glm CONFIG REQUIRED)

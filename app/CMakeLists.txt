@@ -13,3 +13,7 @@ add_executable(fxtruth
 )
 target_link_libraries(fxtruth PRIVATE fxtruth::report fxtruth::pipeline fxtruth::effects fxtruth::groundtruth fxtruth::scenes fxtruth::core
                       CLI11::CLI11 TBB::tbb fxtruth_warnings)
+# Every verb file includes CLI11, whose header-only validators cost each file some 6 s of
+# code generation; batches of five pay that twice instead of ten times. The verbs' helpers
+# live in one anonymous namespace per batch, so they keep distinct names.
+set_target_properties(fxtruth PROPERTIES UNITY_BUILD ${FXTRUTH_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 5)

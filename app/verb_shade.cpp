@@ -36,7 +36,7 @@ struct ShadeMbArgs {
   int runs = 3;
 };
 
-MotionBlurSettings settingsFrom(const ShadeMbArgs& a) {
+MotionBlurSettings motionBlurSettingsFrom(const ShadeMbArgs& a) {
   MotionBlurSettings s = settingsFromKnobs(motionBlurKnobTable(), motionBlurTier(a.tier), a.tier, *a.knobs);
   validate(s);
   return s;
@@ -60,7 +60,7 @@ Image gbufferOf(const ShadeMbArgs& a, const GlobalOptions& global, std::string& 
 }
 
 int runShadeMb(const ShadeMbArgs& a, const GlobalOptions& global) {
-  const MotionBlurSettings settings = settingsFrom(a);
+  const MotionBlurSettings settings = motionBlurSettingsFrom(a);
   std::string name;
   const Image gbuffer = gbufferOf(a, global, name);
   const MotionBlurInputs inputs = motionBlurInputs(gbuffer);

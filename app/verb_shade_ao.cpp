@@ -36,7 +36,7 @@ struct ShadeAoArgs {
   int runs = 3;
 };
 
-AoEffectSettings settingsFrom(const ShadeAoArgs& a) {
+AoEffectSettings aoSettingsFrom(const ShadeAoArgs& a) {
   AoEffectSettings s = settingsFromKnobs(aoKnobTable(), aoTier(a.tier), a.tier, *a.knobs);
   validate(s);
   return s;
@@ -66,7 +66,7 @@ AoEffectInputs inputsOf(const ShadeAoArgs& a, const GlobalOptions& global, std::
 }
 
 int runShadeAo(const ShadeAoArgs& a, const GlobalOptions& global) {
-  const AoEffectSettings settings = settingsFrom(a);
+  const AoEffectSettings settings = aoSettingsFrom(a);
   std::string name;
   const AoEffectInputs inputs = inputsOf(a, global, name);
 

@@ -35,8 +35,8 @@ struct TruthAoArgs {
   bool png = false;
 };
 
-void report(const Scene& scene, const char* what, const AoSettings& settings, const AoTruth& truth,
-            const std::filesystem::path& dir, bool png) {
+void reportAoTruth(const Scene& scene, const char* what, const AoSettings& settings,
+                   const AoTruth& truth, const std::filesystem::path& dir, bool png) {
   for (std::size_t j = 0; j < settings.radii.size(); ++j) {
     const Image& image = truth.result.images[j];
     double stderrSum = 0.0, samplesSum = 0.0;
@@ -94,11 +94,12 @@ int runTruthAo(const TruthAoArgs& a, const GlobalOptions& global) {
   }
   EmbreeDevice device;
   RayScene rays(scene, device);
-  report(scene, "ao", settings, computeAoTruth(rays, settings, AoReference::RayTraced, cache.get()),
-         a.output, a.png);
+  reportAoTruth(scene, "ao", settings,
+                computeAoTruth(rays, settings, AoReference::RayTraced, cache.get()), a.output, a.png);
   if (a.heightField) {
-    report(scene, "ao-heightfield", settings,
-           computeAoTruth(rays, settings, AoReference::HeightField, cache.get()), a.output, a.png);
+    reportAoTruth(scene, "ao-heightfield", settings,
+                  computeAoTruth(rays, settings, AoReference::HeightField, cache.get()), a.output,
+                  a.png);
   }
   return 0;
 }

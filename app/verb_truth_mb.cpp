@@ -51,7 +51,8 @@ Image sharpInputs(const Image& gbufferImage) {
   return image;
 }
 
-void report(const Scene& scene, const MbTruth& truth, const std::filesystem::path& dir, bool png) {
+void reportMbTruth(const Scene& scene, const MbTruth& truth, const std::filesystem::path& dir,
+                   bool png) {
   const auto stem = (dir / safeFileStem(scene.name)).string();  // a name is never a path
   writeExr(truth.blurred, stem + ".mb.exr");
   writeExr(sharpInputs(truth.sharp), stem + ".sharp.exr");
@@ -115,7 +116,7 @@ int runTruthMb(const TruthMbArgs& a, const GlobalOptions& global) {
   }
   EmbreeDevice device;
   RayScene rays(scene, device);
-  report(scene, computeMbTruth(rays, settings, cache.get()), a.output, a.png);
+  reportMbTruth(scene, computeMbTruth(rays, settings, cache.get()), a.output, a.png);
   return 0;
 }
 

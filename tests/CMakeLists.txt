@@ -8,6 +8,11 @@ function(fxtruth_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main fxtruth_warnings)
   target_compile_definitions(${name} PRIVATE FXTRUTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # One translation unit per batch of test files: GoogleTest, gmock and nlohmann-json are then
+  # parsed and instantiated once a batch instead of once a file. Each test file keeps its
+  # helpers in a namespace named after it (fxt::image_test, ...), so the files of a batch do
+  # not see, or overload, each other's helpers.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ${FXTRUTH_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
 endfunction()
 
 fxtruth_test(core_tests

@@ -5,7 +5,7 @@
 #include "core/image_io.h"
 #include "support/run_binary.h"
 
-namespace fxt {
+namespace fxt::cli_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -74,4 +74,4 @@ TEST(Cli, BadInputFailsWithAMessageNotACrash) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::cli_test

@@ -10,7 +10,7 @@
 
 #include "support/run_binary.h"
 
-namespace fxt {
+namespace fxt::doc_examples_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -59,4 +59,4 @@ TEST(DocExamples, EveryCommandInTheDocsRuns) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::doc_examples_test

@@ -10,7 +10,7 @@
 
 #include "support/run_binary.h"
 
-namespace fxt {
+namespace fxt::gate_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -185,4 +185,4 @@ TEST_F(GateTest, ApproveTakesTheCandidateIntoTheBaseline) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::gate_test

@@ -8,7 +8,7 @@
 
 #include "support/run_binary.h"
 
-namespace fxt {
+namespace fxt::run_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -86,4 +86,4 @@ TEST(RunVerb, PrintsTheTableWritesResultsAndReusesTheCache) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::run_test

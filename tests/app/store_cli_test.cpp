@@ -10,7 +10,7 @@
 
 #include "support/run_binary.h"
 
-namespace fxt {
+namespace fxt::store_cli_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -202,4 +202,4 @@ TEST(StoreCli, AGridOfABillionSettingsIsRefusedBeforeExpanding) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::store_cli_test

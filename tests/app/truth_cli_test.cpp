@@ -16,7 +16,7 @@
 #include "core/image_io.h"
 #include "support/run_binary.h"
 
-namespace fxt {
+namespace fxt::truth_cli_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -294,4 +294,4 @@ TEST(SweepRerun, OneShaderByteOrAnotherVersionRecomputesTheRowsAndNoTruth) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::truth_cli_test

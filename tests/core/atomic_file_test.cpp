@@ -21,7 +21,7 @@
 #include "core/image_io.h"
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::atomic_file_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -224,4 +224,4 @@ TEST(AtomicFile, AFullDiskFailsAnExrWriteLargeOrSmallAndLeavesNothing) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::atomic_file_test

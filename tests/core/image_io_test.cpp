@@ -13,7 +13,7 @@
 #include "core/math.h"
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::image_io_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -123,4 +123,4 @@ TEST(Srgb, EightBitCodesAreTheDirectFormulasBitForBit) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::image_io_test

@@ -5,7 +5,7 @@
 
 #include "core/error.h"
 
-namespace fxt {
+namespace fxt::image_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -52,4 +52,4 @@ TEST(CheckMacros, PrintBothValues) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::image_test

@@ -9,7 +9,7 @@
 
 #include "core/error.h"
 
-namespace fxt {
+namespace fxt::memory_estimate_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -87,4 +87,4 @@ TEST(MemoryBudget, TheEnvironmentSetsTheBudget) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::memory_estimate_test

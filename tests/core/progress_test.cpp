@@ -5,7 +5,7 @@
 #include <thread>
 #include <vector>
 
-namespace fxt {
+namespace fxt::progress_test {
 namespace {
 
 TEST(Progress, LinesStylePrintsDecilesAndDone) {
@@ -56,4 +56,4 @@ TEST(FormatDuration, ShortForms) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::progress_test

@@ -6,7 +6,7 @@
 #include <set>
 #include <vector>
 
-namespace fxt {
+namespace fxt::sampling_test {
 namespace {
 
 // Every elementary interval of area 2^-m (2^a x 2^(m-a) cells) holds exactly one of the
@@ -263,4 +263,4 @@ TEST(Basis, IsOrthonormalWithNormalAsZ) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::sampling_test

@@ -14,7 +14,7 @@
 #include "effects/ao/ao_effect.h"
 #include "effects/ao/ao_kernel.h"
 
-namespace fxt {
+namespace fxt::ao_oracle_test {
 namespace {
 
 using testing::lavapipe;
@@ -253,4 +253,4 @@ TEST(AoOracle, FalloffNormalizationsAreThePapers) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::ao_oracle_test

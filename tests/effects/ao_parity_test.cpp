@@ -20,7 +20,7 @@
 #include "effects/ao/ao_effect.h"
 #include "effects/ao/ao_twin.h"
 
-namespace fxt {
+namespace fxt::ao_parity_test {
 namespace {
 
 using testing::compareRegion;
@@ -143,4 +143,4 @@ TEST(AoParityEndToEnd, TwinRunMatchesTheEffectOutput) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::ao_parity_test

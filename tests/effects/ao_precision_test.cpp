@@ -23,7 +23,7 @@
 #include "ao_test_support.h"
 #include "effects/ao/ao_twin.h"
 
-namespace fxt {
+namespace fxt::ao_precision_test {
 namespace {
 
 struct Case {
@@ -118,4 +118,4 @@ TEST(AoFloatError, FloatTracksDoubleOnHardInputsWithinTheStatedBounds) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::ao_precision_test

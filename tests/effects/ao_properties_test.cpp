@@ -15,7 +15,7 @@
 #include "effects/vulkan/command_recorder.h"
 #include "effects/vulkan/gpu_buffer.h"
 
-namespace fxt {
+namespace fxt::ao_properties_test {
 namespace {
 
 using testing::AoField;
@@ -464,4 +464,4 @@ TEST(AoProperties, RunsRepeatBitForBitAndReportEveryPass) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::ao_properties_test

@@ -18,7 +18,7 @@
 #include "effects/ao/ao_params.h"
 #include "effects/ao/production_formats.h"
 
-namespace fxt {
+namespace fxt::ao_settings_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -265,4 +265,4 @@ TEST(AoInputs, NormalsTurnIntoCameraSpaceAndBadValuesAreCounted) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::ao_settings_test

@@ -7,7 +7,7 @@
 #include "core/image_io.h"
 #include "support/run_binary.h"
 
-namespace fxt {
+namespace fxt::ao_shade_cli_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -78,4 +78,4 @@ TEST(ShadeAoCli, BadKnobsAndInputsAreErrorsNotCrashes) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::ao_shade_cli_test

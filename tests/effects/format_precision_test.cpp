@@ -30,7 +30,7 @@
 #include "effects/ao/production_formats.h"
 #include "effects/motionblur/motion_blur_math.h"
 
-namespace fxt {
+namespace fxt::format_precision_test {
 namespace {
 
 constexpr double kNear = 0.05;
@@ -175,4 +175,4 @@ TEST(FormatPrecision, FloatPositionsAtDistanceDAreKnownToAboutDTimes2ToTheMinus2
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::format_precision_test

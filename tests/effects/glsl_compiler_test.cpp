@@ -8,7 +8,7 @@
 #include "core/error.h"
 #include "support/temp_dir.h"
 
-namespace fxt::vk {
+namespace fxt::vk::glsl_compiler_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -133,4 +133,4 @@ TEST(GlslCompiler, MissingFolderOrFileIsAnError) {
 }
 
 }  // namespace
-}  // namespace fxt::vk
+}  // namespace fxt::vk::glsl_compiler_test

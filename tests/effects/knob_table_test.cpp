@@ -13,7 +13,7 @@
 #include "effects/ao/ao_knob_table.h"
 #include "effects/motionblur/motion_blur_knob_table.h"
 
-namespace fxt {
+namespace fxt::knob_table_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -163,4 +163,4 @@ TEST(KnobTable, DefaultsAreDefinedOnceForTheShadersAndTheHost) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::knob_table_test

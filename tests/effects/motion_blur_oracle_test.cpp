@@ -14,7 +14,7 @@
 #include "effects/motionblur/motion_blur_effect.h"
 #include "effects_test_support.h"
 
-namespace fxt {
+namespace fxt::motion_blur_oracle_test {
 namespace {
 
 using testing::lavapipe;
@@ -273,4 +273,4 @@ TEST(MotionBlurOracle, UnormVelocityEncodesRoundHalfUpAndKeepBothEnds) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::motion_blur_oracle_test

@@ -24,7 +24,7 @@
 #include "effects/motionblur/motion_blur_twin.h"
 #include "effects_test_support.h"
 
-namespace fxt {
+namespace fxt::motion_blur_parity_test {
 namespace {
 
 using testing::lavapipe;
@@ -186,4 +186,4 @@ TEST(MotionBlurTwinPrecision, FloatTracksDouble) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::motion_blur_parity_test

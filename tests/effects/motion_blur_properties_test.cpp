@@ -14,7 +14,7 @@
 #include "effects/motionblur/motion_blur_twin.h"
 #include "effects_test_support.h"
 
-namespace fxt {
+namespace fxt::motion_blur_properties_test {
 namespace {
 
 using testing::lavapipe;
@@ -306,4 +306,4 @@ TEST(MotionBlurProperties, RunsRepeatBitForBit) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::motion_blur_properties_test

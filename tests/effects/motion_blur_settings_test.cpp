@@ -6,7 +6,7 @@
 #include "core/error.h"
 #include "effects/motionblur/motion_blur_params.h"
 
-namespace fxt {
+namespace fxt::motion_blur_settings_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -114,4 +114,4 @@ TEST(MotionBlurSettings, NamesRoundTrip) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::motion_blur_settings_test

@@ -9,7 +9,7 @@
 #include "core/image_io.h"
 #include "support/run_binary.h"
 
-namespace fxt {
+namespace fxt::shade_cli_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -108,4 +108,4 @@ TEST(ShadeCli, NoVulkanDriverNamesThePackage) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::shade_cli_test

@@ -15,7 +15,7 @@
 
 #include "support/run_binary.h"
 
-namespace fxt {
+namespace fxt::shader_edit_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -141,4 +141,4 @@ INSTANTIATE_TEST_SUITE_P(Corpus, ShaderEditTest, ::testing::ValuesIn(editNames()
                          [](const auto& edit) { return edit.param; });
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::shader_edit_test

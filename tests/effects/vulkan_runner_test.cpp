@@ -33,7 +33,7 @@
 #include "effects_test_support.h"
 #include "support/temp_dir.h"
 
-namespace fxt::vk {
+namespace fxt::vk::vulkan_runner_test {
 namespace {
 
 using fxt::testing::lavapipe;
@@ -754,4 +754,4 @@ void main() {
 }
 
 }  // namespace
-}  // namespace fxt::vk
+}  // namespace fxt::vk::vulkan_runner_test

@@ -6,7 +6,7 @@
 
 #include <iostream>
 
-namespace fxt {
+namespace fxt::ao_estimator_test {
 namespace {
 
 // A wall at distance a (in units of the radius) along -y: blocked iff -w_y > a.
@@ -78,4 +78,4 @@ TEST(AoEstimator, AdaptiveSamplingStopsAtTheTargetOrTheBudget) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::ao_estimator_test

@@ -13,7 +13,7 @@
 #include "scenes/scene_library.h"
 #include "support/scene_json.h"
 
-namespace fxt {
+namespace fxt::ao_integrator_test {
 namespace {
 
 using testing::sceneFromJson;
@@ -368,4 +368,4 @@ TEST(AoSettings, BadValuesAreNamed) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::ao_integrator_test

@@ -22,7 +22,7 @@
 #include "groundtruth/gbuffer.h"
 #include "support/scene_json.h"
 
-namespace fxt {
+namespace fxt::ao_statistics_test {
 namespace {
 
 // ---- closed forms --------------------------------------------------------------------------
@@ -439,4 +439,4 @@ TEST(AoStatistics, BoxCornerSceneIsUnbiasedAndHonest) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::ao_statistics_test

@@ -12,7 +12,7 @@
 #include "scenes/scene_library.h"
 #include "support/scene_json.h"
 
-namespace fxt {
+namespace fxt::gbuffer_test {
 namespace {
 
 using testing::sceneFromJson;
@@ -265,4 +265,4 @@ TEST(GBuffer, EveryValueIsFiniteExceptSkyDepth) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::gbuffer_test

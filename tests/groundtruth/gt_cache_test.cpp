@@ -9,7 +9,7 @@
 #include "scenes/scene_library.h"
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::gt_cache_test {
 namespace {
 
 Image sample() {
@@ -182,4 +182,4 @@ TEST(HeightFieldAo, AgreesWithTheTruthWhereTheScreenSeesTheOccluder) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::gt_cache_test

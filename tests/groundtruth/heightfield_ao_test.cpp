@@ -12,7 +12,7 @@
 #include "scenes/scene_library.h"
 #include "support/scene_json.h"
 
-namespace fxt {
+namespace fxt::heightfield_ao_test {
 namespace {
 
 struct Rendered {
@@ -128,4 +128,4 @@ TEST(HeightFieldAo, OpenPlaneUnderSkyIsOne) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::heightfield_ao_test

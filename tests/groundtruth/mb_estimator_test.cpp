@@ -7,7 +7,7 @@
 
 #include <iostream>
 
-namespace fxt {
+namespace fxt::mb_estimator_test {
 namespace {
 
 // An object covering the pixel while the shutter fraction u is in (a, b): color 0 there,
@@ -194,4 +194,4 @@ TEST(MbEstimator, TimesCoverTheShutterAndDifferPerPixel) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::mb_estimator_test

@@ -18,7 +18,7 @@
 #include "support/scene_json.h"
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::mb_integrator_test {
 namespace {
 
 using testing::sceneFromJson;
@@ -506,4 +506,4 @@ TEST(MbSettings, BadValuesAreNamed) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::mb_integrator_test

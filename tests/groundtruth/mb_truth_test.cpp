@@ -10,7 +10,7 @@
 #include "scenes/scene_library.h"
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::mb_truth_test {
 namespace {
 
 bool sameBits(std::span<const float> a, std::span<const float> b) {
@@ -111,4 +111,4 @@ TEST(MbTruth, KeysChangeWithEverythingThatChangesTheNumbers) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::mb_truth_test

@@ -14,7 +14,7 @@
 #include "groundtruth/mb_truth.h"
 #include "scenes/scene_library.h"
 
-namespace fxt {
+namespace fxt::memory_estimate_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -91,4 +91,4 @@ TEST(MemoryEstimate, EachJobRefusesUpFrontOverBudget) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::memory_estimate_test

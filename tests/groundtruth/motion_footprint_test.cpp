@@ -7,7 +7,7 @@
 #include "scenes/scene_library.h"
 #include "support/scene_json.h"
 
-namespace fxt {
+namespace fxt::motion_footprint_test {
 namespace {
 
 bool inside(const Box& b, const dvec3& p) {
@@ -109,4 +109,4 @@ TEST(MotionFootprint, RaysReachOnlyWhatIsInFrontOfTheirHit) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::motion_footprint_test

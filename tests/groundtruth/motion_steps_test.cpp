@@ -7,7 +7,7 @@
 #include "groundtruth/ray_scene.h"
 #include "support/scene_json.h"
 
-namespace fxt {
+namespace fxt::motion_steps_test {
 namespace {
 
 using testing::sceneFromJson;
@@ -151,4 +151,4 @@ TEST(RayScene, QueriesAtTheShutterCenterMeetTheSceneFrozenThere) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::motion_steps_test

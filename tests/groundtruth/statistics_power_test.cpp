@@ -18,7 +18,7 @@
 #include "groundtruth/mb_estimator.h"
 #include "scenes/scene_library.h"
 
-namespace fxt {
+namespace fxt::statistics_power_test {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -192,4 +192,4 @@ TEST(StatisticsPower, FloorWallClosedFormHoldsFourKilometersFromTheOrigin) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::statistics_power_test

@@ -15,7 +15,7 @@
 #include "groundtruth/mb_truth.h"
 #include "scenes/stress_scene.h"
 
-namespace fxt {
+namespace fxt::stress_truth_test {
 namespace {
 
 constexpr int kWidth = 32, kHeight = 18;
@@ -130,4 +130,4 @@ TEST(StressTruth, FiniteWithHonestErrorsAtTheEndsOfEveryFamilysOwnParameters) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::stress_truth_test

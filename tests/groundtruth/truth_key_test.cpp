@@ -19,7 +19,7 @@
 #include "scenes/scene_library.h"
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::truth_key_test {
 namespace {
 
 using SceneChange = std::pair<const char*, std::function<void(Scene&)>>;
@@ -218,4 +218,4 @@ TEST(TruthKeys, EachRadiusGoesThroughTheCacheAsItsOwnImage) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::truth_key_test

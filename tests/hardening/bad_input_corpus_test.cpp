@@ -24,7 +24,7 @@
 #include "support/run_binary.h"
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::bad_input_corpus_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -248,4 +248,4 @@ TEST(BadInputCorpus, CoversEveryFinding) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::bad_input_corpus_test

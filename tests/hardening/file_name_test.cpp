@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <random>
 
-namespace fxt {
+namespace fxt::file_name_test {
 namespace {
 
 TEST(SafeFileStem, KeepsOrdinaryNames) {
@@ -67,4 +67,4 @@ TEST(SafeFileStem, RandomBytesGiveOneSafeComponent) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::file_name_test

@@ -17,7 +17,7 @@
 #include "scenes/gltf_test_writer.h"
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::gltf_fuzz_test {
 namespace {
 
 using nlohmann::json;
@@ -119,4 +119,4 @@ TEST(GltfFuzz, EveryMutantLoadsOrFailsAsBadInput) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::gltf_fuzz_test

@@ -25,7 +25,7 @@
 #include "hardening/json_mutator.h"
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::manifest_fuzz_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -143,4 +143,4 @@ TEST(ManifestFuzz, SampleThroughTheBinaryExitsZeroOrTwo) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::manifest_fuzz_test

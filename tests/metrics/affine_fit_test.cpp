@@ -9,7 +9,7 @@
 #include "core/error.h"
 #include "synthetic.h"
 
-namespace fxt::metrics {
+namespace fxt::metrics::affine_fit_test {
 namespace {
 
 using fxt::testing::planeImage;
@@ -98,4 +98,4 @@ TEST(AffineFit, FitsOnlyTheMask) {
 }
 
 }  // namespace
-}  // namespace fxt::metrics
+}  // namespace fxt::metrics::affine_fit_test

@@ -8,7 +8,7 @@
 #include "core/error.h"
 #include "synthetic.h"
 
-namespace fxt::metrics {
+namespace fxt::metrics::ao_decomposition_test {
 namespace {
 
 using fxt::testing::planeImage;
@@ -79,4 +79,4 @@ TEST(AoDecomposition, RejectsMismatchedImagesAndNaNInsideTheMask) {
 }
 
 }  // namespace
-}  // namespace fxt::metrics
+}  // namespace fxt::metrics::ao_decomposition_test

@@ -13,7 +13,7 @@
 #include "support/temp_dir.h"
 #include "synthetic.h"
 
-namespace fxt::metrics {
+namespace fxt::metrics::comparison_test {
 namespace {
 
 using fxt::testing::Rng;
@@ -248,4 +248,4 @@ TEST(Comparison, RejectsBadConfigsNamingWhatIsWrong) {
 }
 
 }  // namespace
-}  // namespace fxt::metrics
+}  // namespace fxt::metrics::comparison_test

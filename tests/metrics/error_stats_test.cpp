@@ -12,7 +12,7 @@
 #include "metrics/pooling.h"
 #include "synthetic.h"
 
-namespace fxt::metrics {
+namespace fxt::metrics::error_stats_test {
 namespace {
 
 using fxt::testing::planeImage;
@@ -176,4 +176,4 @@ TEST(ErrorStats, RejectsMismatchedShapesEmptyMasksAndBadPeaks) {
 }
 
 }  // namespace
-}  // namespace fxt::metrics
+}  // namespace fxt::metrics::error_stats_test

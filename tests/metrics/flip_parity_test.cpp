@@ -20,7 +20,7 @@
 #include "support/temp_dir.h"
 #include "synthetic.h"
 
-namespace fxt::metrics {
+namespace fxt::metrics::flip_parity_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -222,4 +222,4 @@ TEST(FlipParity, MatchesNvidiaFlipEvaluator) {
 }
 
 }  // namespace
-}  // namespace fxt::metrics
+}  // namespace fxt::metrics::flip_parity_test

@@ -12,7 +12,7 @@
 #include "core/image_io.h"
 #include "synthetic.h"
 
-namespace fxt::metrics {
+namespace fxt::metrics::flip_test {
 namespace {
 
 using fxt::testing::Rng;
@@ -189,4 +189,4 @@ TEST(Flip, RejectsWrongChannelCountsNonFiniteValuesAndBadPpd) {
 }
 
 }  // namespace
-}  // namespace fxt::metrics
+}  // namespace fxt::metrics::flip_test

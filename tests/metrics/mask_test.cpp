@@ -8,7 +8,7 @@
 #include "core/math.h"
 #include "synthetic.h"
 
-namespace fxt::metrics {
+namespace fxt::metrics::mask_test {
 namespace {
 
 using fxt::testing::planeImage;
@@ -186,4 +186,4 @@ TEST(MaskAlgebra, IntersectSubtractAndSizeMismatch) {
 }
 
 }  // namespace
-}  // namespace fxt::metrics
+}  // namespace fxt::metrics::mask_test

@@ -13,7 +13,7 @@
 #include "metrics/noise_aware.h"
 #include "synthetic.h"
 
-namespace fxt::metrics {
+namespace fxt::metrics::noise_aware_power_test {
 namespace {
 
 using fxt::testing::Rng;
@@ -87,4 +87,4 @@ TEST(StatisticsPower, NoiseAwareCoverageAtFourReplicatesNeedsTheNuCorrection) {
 }
 
 }  // namespace
-}  // namespace fxt::metrics
+}  // namespace fxt::metrics::noise_aware_power_test

@@ -13,7 +13,7 @@
 #include "core/error.h"
 #include "synthetic.h"
 
-namespace fxt::metrics {
+namespace fxt::metrics::noise_aware_test {
 namespace {
 
 using fxt::testing::Rng;
@@ -204,4 +204,4 @@ TEST(NoiseAwareMse, RejectsNegativeStderrMismatchesAndBadSettings) {
 }
 
 }  // namespace
-}  // namespace fxt::metrics
+}  // namespace fxt::metrics::noise_aware_test

@@ -11,7 +11,7 @@
 #include "core/error.h"
 #include "synthetic.h"
 
-namespace fxt::metrics {
+namespace fxt::metrics::separable_filter_test {
 namespace {
 
 std::vector<double> direct(const std::vector<double>& in, int w, int h,
@@ -142,4 +142,4 @@ TEST(SeparableFilter, ConvolutionOrientationFollowsTheFormula) {
 }
 
 }  // namespace
-}  // namespace fxt::metrics
+}  // namespace fxt::metrics::separable_filter_test

@@ -11,7 +11,7 @@
 #include "metrics/pooling.h"
 #include "synthetic.h"
 
-namespace fxt::metrics {
+namespace fxt::metrics::ssim_test {
 namespace {
 
 using fxt::testing::planeImage;
@@ -160,4 +160,4 @@ TEST(Ssim, RejectsNonFiniteInsideTheSupportAndBadSettings) {
 }
 
 }  // namespace
-}  // namespace fxt::metrics
+}  // namespace fxt::metrics::ssim_test

@@ -17,7 +17,7 @@
 #include "pipeline/versions.h"
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::key_coverage_test {
 namespace {
 
 Versions someVersions() {
@@ -167,4 +167,4 @@ TEST(RowKeys, TheShaderHashFollowsEveryByteAndEveryName) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::key_coverage_test

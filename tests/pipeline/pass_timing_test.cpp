@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace fxt {
+namespace fxt::pass_timing_test {
 namespace {
 
 struct FakeRun {
@@ -40,4 +40,4 @@ TEST(PassTiming, TheWarmUpGivesTheOutputAndTheTimedRunsTheTimes) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::pass_timing_test

@@ -9,7 +9,7 @@
 
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::result_table_test {
 namespace {
 
 std::string slurp(const std::filesystem::path& p) {
@@ -64,4 +64,4 @@ TEST(Pareto, KeepsOnlyRowsNoOtherRowBeatsOnBoth) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::result_table_test

@@ -15,7 +15,7 @@
 #include "core/error.h"
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::row_store_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -160,4 +160,4 @@ TEST(RowStore, KeysThatCouldNameAnotherPathAreABug) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::row_store_test

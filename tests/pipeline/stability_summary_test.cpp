@@ -13,7 +13,7 @@
 #include "pipeline/stability_columns.h"
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::stability_summary_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -181,4 +181,4 @@ TEST(StabilityColumns, OutOfRangeCountReadsTheRow) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::stability_summary_test

@@ -12,7 +12,7 @@
 #include "pipeline/sweep_runner.h"
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::store_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -113,4 +113,4 @@ TEST(Store, DamagedRowsAndTruthEntriesAreFoundAndRecomputed) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::store_test

@@ -14,7 +14,7 @@
 #include "support/run_binary.h"
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::stress_sweep_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -110,4 +110,4 @@ TEST(StressSweep, OutOfRangeOutputFailsTheGateWhateverTheTolerances) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::stress_sweep_test

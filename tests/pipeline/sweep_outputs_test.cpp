@@ -6,7 +6,7 @@
 #include <cmath>
 #include <map>
 
-namespace fxt {
+namespace fxt::sweep_outputs_test {
 namespace {
 
 ResultRow row(const std::string& key, const std::string& truth, double rmse, double ms) {
@@ -79,4 +79,4 @@ TEST(Pareto, FrontsAreKeptPerTruth) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::sweep_outputs_test

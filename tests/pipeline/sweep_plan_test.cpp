@@ -11,7 +11,7 @@
 #include "support/temp_dir.h"
 #include "support/test_versions.h"
 
-namespace fxt {
+namespace fxt::sweep_plan_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -130,4 +130,4 @@ TEST(SweepPlan, ScenesGetOnlyTheEffectsTheyAskFor) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::sweep_plan_test

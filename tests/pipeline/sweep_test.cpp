@@ -14,7 +14,7 @@
 #include "scenes/scene_library.h"
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::sweep_test {
 namespace {
 
 SweepSpec smallSpec() {
@@ -220,4 +220,4 @@ TEST(SettingGrid, ArraysExpandIntoEveryCombinationInOrder) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::sweep_test

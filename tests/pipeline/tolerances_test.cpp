@@ -8,7 +8,7 @@
 #include "core/error.h"
 #include "pipeline/plan_filter.h"
 
-namespace fxt {
+namespace fxt::tolerances_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -87,4 +87,4 @@ TEST(PlanFilter, KeysAndGlobs) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::tolerances_test

@@ -5,7 +5,7 @@
 
 #include "support/run_binary.h"
 
-namespace fxt {
+namespace fxt::report_cli_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -34,4 +34,4 @@ TEST(ReportCli, HelpNamesTheOptions) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::report_cli_test

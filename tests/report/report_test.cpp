@@ -21,7 +21,7 @@
 #include "report/run_folder.h"
 #include "report/script_data.h"
 
-namespace fxt::report {
+namespace fxt::report::report_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -260,4 +260,4 @@ TEST_F(ReportTest, AMissingShaderOutputIsSaidOnTheRowsPage) {
 }
 
 }  // namespace
-}  // namespace fxt::report
+}  // namespace fxt::report::report_test

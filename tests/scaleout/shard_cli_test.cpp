@@ -10,7 +10,7 @@
 
 #include "support/run_binary.h"
 
-namespace fxt {
+namespace fxt::shard_cli_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -160,4 +160,4 @@ TEST(ShardCli, BadShardOptionsExitTwo) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::shard_cli_test

@@ -16,7 +16,7 @@
 #include "support/temp_dir.h"
 #include "support/test_versions.h"
 
-namespace fxt {
+namespace fxt::shard_plan_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -168,4 +168,4 @@ TEST(ShardPlan, IdenticalTruthsOfTwoScenesAreOneGroup) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::shard_plan_test

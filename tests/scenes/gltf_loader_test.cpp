@@ -18,7 +18,7 @@
 #include "scenes/gltf_test_writer.h"
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::gltf_loader_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -1033,4 +1033,4 @@ TEST(GltfScenes, SceneWithoutTrianglesIsAnError) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::gltf_loader_test

@@ -7,7 +7,7 @@
 #include "scenes/scene_library.h"
 #include "support/temp_dir.h"
 
-namespace fxt {
+namespace fxt::manifest_loader_test {
 namespace {
 
 using ::testing::AllOf;
@@ -163,4 +163,4 @@ TEST(BuiltinScenes, AllLoadAndAskForEffects) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::manifest_loader_test

@@ -18,7 +18,7 @@
 #include "scenes/scene_library.h"
 #include "support/test_versions.h"
 
-namespace fxt {
+namespace fxt::stress_scene_test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -195,4 +195,4 @@ TEST(StressAxes, TheSpecStatesItsBreakingPointLimits) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::stress_scene_test

@@ -4,7 +4,7 @@
 
 #include "scenes/scene.h"
 
-namespace fxt {
+namespace fxt::transform_track_test {
 namespace {
 
 void expectNear(const dvec3& a, const dvec3& b, double tol = 1e-12) {
@@ -84,4 +84,4 @@ TEST(Scene, WorldTransformAppliesParentsFirst) {
 }
 
 }  // namespace
-}  // namespace fxt
+}  // namespace fxt::transform_track_test

@@ -46,12 +46,14 @@ template <typename T>
     out[j] = static_cast<T>(sum);
   }
 }
-FXT_INSTRUCTION_SET_CLONES void weightedSums(float* __restrict out, const float* const* rows, std::span<const double> k,
-                                    std::size_t n) {
+FXT_INSTRUCTION_SET_CLONES
+void weightedSums(float* __restrict out, const float* const* rows, std::span<const double> k,
+                  std::size_t n) {
   weightedSumsOf(out, rows, k, n);
 }
-FXT_INSTRUCTION_SET_CLONES void weightedSums(double* __restrict out, const double* const* rows, std::span<const double> k,
-                                    std::size_t n) {
+FXT_INSTRUCTION_SET_CLONES
+void weightedSums(double* __restrict out, const double* const* rows, std::span<const double> k,
+                  std::size_t n) {
   weightedSumsOf(out, rows, k, n);
 }
 

@@ -29,6 +29,8 @@ MotionBlurIntegrator::MotionBlurIntegrator(const RayScene& rays, MbSettings sett
       scene.nodeStaticWithin(scene.camera.node, shutter.open(), shutter.close())) {
     fixedCamera_.emplace(scene, shutter.center);
     footprint_.emplace(rays_);
+  } else if (scene.nodeOnlyTranslatesWithin(scene.camera.node, shutter.open(), shutter.close())) {
+    translatingCamera_.emplace(scene, shutter.center);
   }
 }
 
@@ -39,14 +41,21 @@ std::uint32_t MotionBlurIntegrator::pixelSeed(std::uint32_t seed, int x, int y) 
 
 Ray MotionBlurIntegrator::cameraRay(double px, double py, double frameTime) const {
   if (fixedCamera_) return fixedCamera_->ray(px, py);
-  // A moving camera is evaluated exactly at each sample's time: about 100 ns a sample, some
-  // 15% of a sample's cost on suzanne (bench/README.md). Interpolating it would save that at
-  // the price of exactness, which is what this integrator is for.
+  if (translatingCamera_) {
+    const Scene& scene = rays_.scene();
+    return {scene.worldPosition(scene.camera.node, frameTime), translatingCamera_->ray(px, py).direction};
+  }
+  // Any other moving camera is evaluated exactly at each sample's time: about 100 ns a sample
+  // (bench/README.md). Interpolating it would save that at the price of exactness, which is
+  // what this integrator is for.
   return PinholeCamera(rays_.scene(), frameTime).ray(px, py);
 }
 
 vec3 MotionBlurIntegrator::radiance(double px, double py, double frameTime) const {
-  const Ray ray = cameraRay(px, py, frameTime);
+  return radiance(cameraRay(px, py, frameTime), frameTime);
+}
+
+vec3 MotionBlurIntegrator::radiance(const Ray& ray, double frameTime) const {
   const auto hit = rays_.intersect(ray.origin, ray.direction, frameTime);
   if (!hit) return rays_.scene().background;
   return shade(rays_.scene(), evaluateSurface(rays_, *hit, ray.origin, ray.direction, frameTime));
@@ -67,7 +76,9 @@ std::optional<MbEstimate> MotionBlurIntegrator::stillPixel(double px, double py)
 
 MbEstimate MotionBlurIntegrator::estimate(double px, double py, std::uint32_t pixelSeed,
                                           std::uint64_t* rays) const {
-  const ShutterInterval& shutter = rays_.scene().shutter;
+  const Scene& scene = rays_.scene();
+  const ShutterInterval& shutter = scene.shutter;
+  const dvec3 direction = translatingCamera_ ? translatingCamera_->ray(px, py).direction : dvec3(0.0);
   std::uint64_t traced = 0;
   MbEstimate e = estimateShutterAverage(
       settings_, pixelSeed, [&](std::span<const double> fractions, std::span<dvec3> colors) {
@@ -75,7 +86,11 @@ MbEstimate MotionBlurIntegrator::estimate(double px, double py, std::uint32_t pi
         // 1.15-1.4x faster, but their kernel breaks coplanar ties differently (hard-cases'
         // decal on its floor), and a pixel nothing crosses must be the sharp frame exactly.
         for (std::size_t i = 0; i < fractions.size(); ++i) {
-          colors[i] = dvec3(radiance(px, py, shutter.open() + shutter.exposure * fractions[i]));
+          const double t = shutter.open() + shutter.exposure * fractions[i];
+          // A translating camera keeps the pixel's direction: only the origin is per sample.
+          colors[i] = dvec3(translatingCamera_
+                                ? radiance({scene.worldPosition(scene.camera.node, t), direction}, t)
+                                : radiance(px, py, t));
         }
         traced += fractions.size();
       });

@@ -57,6 +57,7 @@ class MotionBlurIntegrator {
 
  private:
   [[nodiscard]] Ray cameraRay(double px, double py, double frameTime) const;
+  [[nodiscard]] vec3 radiance(const Ray& ray, double frameTime) const;
   // The exact answer where nothing moving can be seen through (px, py); nullopt elsewhere.
   [[nodiscard]] std::optional<MbEstimate> stillPixel(double px, double py) const;
 
@@ -64,6 +65,10 @@ class MotionBlurIntegrator {
   MbSettings settings_;
   // The camera when it is static over the shutter: one for every sample, as in the sharp frame.
   std::optional<PinholeCamera> fixedCamera_;
+  // The camera at the shutter center when it only translates over the shutter (a pan, a
+  // dolly): its axes, and so a pixel's ray direction, are those of every sample's camera; only
+  // the origin moves (Scene::worldPosition). The same bits as a camera built per sample.
+  std::optional<PinholeCamera> translatingCamera_;
   // Where moving geometry can be; only with a fixed camera (else every pixel moves).
   std::optional<MotionFootprint> footprint_;
 };

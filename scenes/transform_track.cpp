@@ -76,4 +76,9 @@ bool TransformTrack::isStaticWithin(double t0, double t1) const {
          !scaleKeys.changesWithin(t0, t1);
 }
 
+bool TransformTrack::orientationStaticWithin(double t0, double t1) const {
+  if (t1 > t0 && angularVelocity != dvec3(0.0)) return false;
+  return !rotationKeys.changesWithin(t0, t1) && !scaleKeys.changesWithin(t0, t1);
+}
+
 }  // namespace fxt

@@ -47,6 +47,9 @@ struct TransformTrack {
   [[nodiscard]] Trs evaluate(double t) const;
   // True when the local transform is the same at every t in [t0, t1].
   [[nodiscard]] bool isStaticWithin(double t0, double t1) const;
+  // True when rotation and scale are the same at every t in [t0, t1]: only the translation
+  // may move.
+  [[nodiscard]] bool orientationStaticWithin(double t0, double t1) const;
 };
 
 }  // namespace fxt

@@ -13,6 +13,7 @@
 #include <numeric>
 
 #include "groundtruth/gbuffer.h"
+#include "groundtruth/surface.h"
 #include "scenes/gltf_test_writer.h"
 #include "scenes/scene_library.h"
 #include "support/scene_json.h"
@@ -300,6 +301,79 @@ TEST(MbIntegrator, CameraPanOverAConstantColorPlaneLeavesItUnchanged) {
     auto sharp = r.sharp.channel(gbuffer::kColor[c]);
     auto blurred = r.blurred.image.channel(mbchannel::kColor[c]);
     for (std::size_t i = 0; i < sharp.size(); ++i) ASSERT_EQ(blurred[i], sharp[i]) << "pixel " << i;
+  }
+}
+
+TEST(MbIntegrator, TranslatingCameraTracesTheRaysOfACameraBuiltPerSample) {
+  // suzanne's camera pans (a translation only): the integrator keeps each pixel's direction
+  // and moves the origin alone. Against the camera built at every sample's time, through the
+  // same estimator and the same Embree and shading calls: the same bits.
+  Scene scene = loadScene("suzanne");
+  scene.resolution = {48, 27};
+  ASSERT_FALSE(scene.nodeStaticWithin(scene.camera.node, scene.shutter.open(), scene.shutter.close()));
+  ASSERT_TRUE(scene.nodeOnlyTranslatesWithin(scene.camera.node, scene.shutter.open(), scene.shutter.close()));
+  EmbreeDevice device;
+  const RayScene rays(scene, device);
+  MbSettings s;
+  s.minSamples = s.maxSamples = 32;
+  const MotionBlurIntegrator mb(rays, s);
+  auto perSample = [&](int x, int y, double t) {
+    const Ray ray = PinholeCamera(scene, t).ray(x + 0.5, y + 0.5);
+    const auto hit = rays.intersect(ray.origin, ray.direction, t);
+    return hit ? shade(scene, evaluateSurface(rays, *hit, ray.origin, ray.direction, t)) : scene.background;
+  };
+  int moving = 0;
+  for (int y = 0; y < 27; y += 2) {
+    for (int x = 0; x < 48; x += 3) {
+      const std::uint32_t seed = MotionBlurIntegrator::pixelSeed(s.seed, x, y);
+      const MbEstimate e = mb.estimate(x + 0.5, y + 0.5, seed);
+      const MbEstimate reference =
+          estimateShutterAverage(s, seed, [&](std::span<const double> fractions, std::span<dvec3> colors) {
+            for (std::size_t i = 0; i < fractions.size(); ++i) {
+              colors[i] = dvec3(perSample(x, y, scene.shutter.open() + scene.shutter.exposure * fractions[i]));
+            }
+          });
+      moving += e.maxStderr() > 0.0 ? 1 : 0;
+      ASSERT_EQ(e.samples, reference.samples);
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_EQ(e.color[c], reference.color[c]) << x << "," << y;
+        ASSERT_EQ(e.stderr[c], reference.stderr[c]) << x << "," << y;
+      }
+      ASSERT_EQ(mb.radiance(x + 0.5, y + 0.5, 0.3), perSample(x, y, 0.3)) << x << "," << y;
+    }
+  }
+  EXPECT_GT(moving, 50) << "most pixels see the pan";
+}
+
+TEST(MbIntegrator, TranslatingCamerasKeepTheirAxesBitForBit) {
+  // What the integrator's translating camera rests on, under a turned and scaled parent: the
+  // camera built at any time has the center camera's ray directions and worldPosition's origin.
+  Scene scene;
+  scene.resolution = {64, 36};
+  Node rig;
+  rig.track.rest.rotation = glm::angleAxis(0.7, glm::normalize(dvec3(1, 2, -0.5)));
+  rig.track.rest.scale = {1.5, 0.75, 2.0};
+  rig.track.rest.translation = {-3.25, 0.5, 4096.0};
+  rig.track.translationKeys.times = {0.0, 0.6, 1.0};
+  rig.track.translationKeys.values = {{0, 0, 0}, {0.3, -0.1, 2.0}, {-1.0, 0.25, 0.5}};
+  Node camera;
+  camera.parent = scene.addNode(rig);
+  camera.track.rest.rotation = glm::angleAxis(-1.1, glm::normalize(dvec3(0.2, 1, 0.3)));
+  camera.track.linearVelocity = {0.15, 0.02, -0.3};
+  scene.camera.node = scene.addNode(camera);
+  ASSERT_TRUE(scene.nodeOnlyTranslatesWithin(scene.camera.node, 0.25, 0.75));
+  const PinholeCamera center(scene, 0.5);
+  for (int i = 0; i <= 32; ++i) {
+    const double t = 0.25 + 0.5 * i / 32.0;
+    const PinholeCamera at(scene, t);
+    const dvec3 origin = scene.worldPosition(scene.camera.node, t);
+    for (const dvec2 p : {dvec2(0.5, 0.5), dvec2(63.5, 35.5), dvec2(31.25, 17.75), dvec2(7.5, 30.5)}) {
+      const Ray a = at.ray(p.x, p.y), b = center.ray(p.x, p.y);
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_EQ(a.direction[c], b.direction[c]) << "t " << t;
+        ASSERT_EQ(a.origin[c], origin[c]) << "t " << t;
+      }
+    }
   }
 }
 

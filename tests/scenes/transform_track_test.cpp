@@ -47,6 +47,28 @@ TEST(TransformTrack, StaticWithinKnowsKeysAndVelocities) {
   EXPECT_FALSE(track.isStaticWithin(0.3, 1.0));  // the step to (2,0,0) lands at 1.0
 }
 
+TEST(TransformTrack, OrientationStaticWithinLetsOnlyTheTranslationMove) {
+  TransformTrack track;
+  track.linearVelocity = {0.3, 0, 0};
+  track.translationKeys.times = {0.0, 1.0};
+  track.translationKeys.values = {{0, 0, 0}, {1, 2, 3}};
+  EXPECT_FALSE(track.isStaticWithin(0.25, 0.75));
+  EXPECT_TRUE(track.orientationStaticWithin(0.25, 0.75));
+  track.rotationKeys.times = {0.0, 1.0};
+  track.rotationKeys.values = {dquat(1, 0, 0, 0), glm::angleAxis(0.5, dvec3(0, 1, 0))};
+  EXPECT_FALSE(track.orientationStaticWithin(0.25, 0.75));  // turns
+  EXPECT_TRUE(track.orientationStaticWithin(1.0, 2.0));     // after the last key
+  track.rotationKeys = {};
+  track.scaleKeys.times = {0.0, 0.2, 0.8, 1.0};
+  track.scaleKeys.values = {dvec3(1.0), dvec3(2.0), dvec3(2.0), dvec3(1.0)};
+  EXPECT_TRUE(track.orientationStaticWithin(0.3, 0.7));   // between two equal keys
+  EXPECT_FALSE(track.orientationStaticWithin(0.1, 0.7));  // crosses a ramp
+  track.scaleKeys = {};
+  track.angularVelocity = {0, 1e-9, 0};
+  EXPECT_FALSE(track.orientationStaticWithin(0.25, 0.75));
+  EXPECT_TRUE(track.orientationStaticWithin(0.5, 0.5));  // a closed shutter sees one pose
+}
+
 TEST(Keyframes, StepHoldsAndLinearBlendsAndEndsClamp) {
   Keyframes<dvec3> keys;
   keys.times = {1.0, 2.0};
@@ -81,6 +103,49 @@ TEST(Scene, WorldTransformAppliesParentsFirst) {
   child.track.rest.rotation = glm::angleAxis(kPi / 2, dvec3(0, 0, 1));
   const int c = scene.addNode(child);
   expectNear(apply(scene.worldTransform(c, 0.5), {1, 0, 0}), {10, 1, 0});
+}
+
+// Root turned and scaled, a middle node on translation keys, a leaf turned at rest and
+// translating by velocity: the chain of a camera on a dolly under a rotated rig.
+Scene translatingChain() {
+  Scene scene;
+  Node root;
+  root.track.rest.rotation = glm::angleAxis(0.7, glm::normalize(dvec3(1, 2, -0.5)));
+  root.track.rest.scale = {1.5, 0.75, 2.0};
+  root.track.rest.translation = {-3.25, 0.5, 4096.0};
+  const int r = scene.addNode(root);
+  Node middle;
+  middle.parent = r;
+  middle.track.translationKeys.times = {0.0, 0.4, 1.0};
+  middle.track.translationKeys.values = {{0, 0, 0}, {0.3, -0.1, 2.0}, {-1.0, 0.25, 0.5}};
+  const int m = scene.addNode(middle);
+  Node leaf;
+  leaf.parent = m;
+  leaf.track.rest.rotation = glm::angleAxis(-1.1, glm::normalize(dvec3(0.2, 1, 0.3)));
+  leaf.track.rest.translation = {0.1, 1.7, -0.3};
+  leaf.track.linearVelocity = {0.15, 0.02, -0.3};
+  scene.addNode(leaf);
+  return scene;
+}
+
+TEST(Scene, WorldPositionIsTheWorldTransformsOriginBitForBit) {
+  const Scene scene = translatingChain();
+  for (int node = 0; node < 3; ++node) {
+    for (int i = 0; i <= 64; ++i) {
+      const double t = i / 64.0 + 1e-3 * i * i;
+      const dvec3 expected(scene.worldTransform(node, t)[3]), position = scene.worldPosition(node, t);
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(position[c], expected[c]) << "node " << node << ", t " << t;
+    }
+  }
+}
+
+TEST(Scene, OnlyTranslatesWithinWalksTheWholeChain) {
+  Scene scene = translatingChain();
+  EXPECT_FALSE(scene.nodeStaticWithin(2, 0.25, 0.75));
+  EXPECT_TRUE(scene.nodeOnlyTranslatesWithin(2, 0.25, 0.75));
+  scene.nodes[0].track.angularVelocity = {0, 0.1, 0};  // the rig turns: so does the leaf
+  EXPECT_FALSE(scene.nodeOnlyTranslatesWithin(2, 0.25, 0.75));
+  EXPECT_TRUE(scene.nodeOnlyTranslatesWithin(2, 0.5, 0.5));
 }
 
 }  // namespace

@@ -58,7 +58,7 @@ vec3 MotionBlurIntegrator::radiance(double px, double py, double frameTime) cons
 vec3 MotionBlurIntegrator::radiance(const Ray& ray, double frameTime) const {
   const auto hit = rays_.intersect(ray.origin, ray.direction, frameTime);
   if (!hit) return rays_.scene().background;
-  return shade(rays_.scene(), evaluateSurface(rays_, *hit, ray.origin, ray.direction, frameTime));
+  return shadeHit(rays_, *hit, ray.direction, frameTime);
 }
 
 std::optional<MbEstimate> MotionBlurIntegrator::stillPixel(double px, double py) const {
@@ -69,7 +69,7 @@ std::optional<MbEstimate> MotionBlurIntegrator::stillPixel(double px, double py)
   const auto hit = rays_.intersect(ray.origin, ray.direction, tc);
   if (footprint_->reaches(ray, hit ? static_cast<double>(hit->distance) : kInfinity)) return std::nullopt;
   MbEstimate e;
-  e.color = dvec3(hit ? shade(scene, evaluateSurface(rays_, *hit, ray.origin, ray.direction, tc)) : scene.background);
+  e.color = dvec3(hit ? shadeHit(rays_, *hit, ray.direction, tc) : scene.background);
   e.samples = 1;
   return e;
 }

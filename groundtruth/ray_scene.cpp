@@ -167,6 +167,14 @@ RayScene::InstanceFrame RayScene::instanceFrame(int instance, double frameTime) 
   return {toWorld, glm::inverse(toWorld)};
 }
 
+dmat4 RayScene::instanceToWorld(int instance, double frameTime) const {
+  const MotionSteps& m = motion(instance);
+  if (m.steps.size() == 1 || frameTime == scene_.shutter.center) {
+    return centerFrames_[static_cast<std::size_t>(instance)].toWorld;
+  }
+  return m.at(frameTime);
+}
+
 std::optional<RayHit> RayScene::intersect(const dvec3& origin, const dvec3& direction,
                                           double frameTime, float tnear, float tfar) const {
   RTCIntersectContext context;

@@ -50,6 +50,8 @@ class RayScene {
     dmat4 toObject;
   };
   [[nodiscard]] InstanceFrame instanceFrame(int instance, double frameTime) const;
+  // instanceFrame(instance, frameTime).toWorld alone, without the inverse.
+  [[nodiscard]] dmat4 instanceToWorld(int instance, double frameTime) const;
   [[nodiscard]] const MotionSteps& motion(int instance) const {
     return motion_[static_cast<std::size_t>(instance)];
   }

@@ -25,4 +25,9 @@ SurfacePoint evaluateSurface(const RayScene& rays, const RayHit& hit, const dvec
 // base color (factor x texture) * (ambient + strength * max(n.l, 0)); no shadows.
 vec3 shade(const Scene& scene, const SurfacePoint& point);
 
+// shade(scene, evaluateSurface(...)), the same bits, from the normal and texture coordinates
+// alone: no position in double and no inverse transform of a moving instance, which the
+// motion-blur truth's every sample would pay for nothing.
+vec3 shadeHit(const RayScene& rays, const RayHit& hit, const dvec3& rayDirection, double frameTime);
+
 }  // namespace fxt

@@ -28,6 +28,43 @@ struct MbEstimate {
   [[nodiscard]] double maxStderr() const { return std::max({stderr.r, stderr.g, stderr.b}); }
 };
 
+// The shutter fractions of one round: samples [done, target) of each sequence of `seeds`,
+// sequence-major, from the 16-lane batches of core/sampling.h: the scalar sequences' values
+// (OwenSobolSequence / RandomSequence dimension 0), bit for bit.
+inline void roundFractions(AoSampler sampler, std::span<const std::uint32_t> seeds, int done, int target,
+                           std::vector<double>& out) {
+  constexpr double kToUnit = 0x1p-32;
+  const bool sobol = sampler == AoSampler::OwenSobol;
+  const int round = target - done;
+  SampleBits bits;
+  out.clear();
+  if (round < kSampleLanes) {  // several sequences to a batch (under 16 * 256 lanes in all)
+    const int total = static_cast<int>(seeds.size()) * round;
+    for (int first = 0; first < total; first += kSampleLanes) {
+      const int sequences = static_cast<int>(seeds.size());
+      const auto d = static_cast<std::uint32_t>(done);
+      if (sobol) {
+        owenSobol2(seeds.data(), sequences, first, round, d, bits);
+      } else {
+        random2(seeds.data(), sequences, first, round, d, bits);
+      }
+      for (int l = 0; l < std::min(kSampleLanes, total - first); ++l) out.push_back(bits.u[0][l] * kToUnit);
+    }
+    return;
+  }
+  for (const std::uint32_t seed : seeds) {
+    for (int i = done; i < target; i += kSampleLanes) {
+      const auto first = static_cast<std::uint32_t>(i);
+      if (sobol) {
+        owenSobol2(seed, first, bits);
+      } else {
+        random2(seed, first, bits);
+      }
+      for (int l = 0; l < std::min(kSampleLanes, target - i); ++l) out.push_back(bits.u[0][l] * kToUnit);
+    }
+  }
+}
+
 // `radiance(fractions, colors)` fills, for each shutter fraction u in [0, 1) (frame time
 // t = open + e * u), the shaded color the pixel sees at t. It gets a whole round of times at
 // once (every replicate's new samples), so a ray tracer may trace them together.
@@ -35,6 +72,8 @@ template <typename Radiance>
 MbEstimate estimateShutterAverage(const MbSettings& s, std::uint32_t pixelSeed, Radiance&& radiance) {
   const auto replicates = static_cast<std::size_t>(s.replicates);
   std::vector<double> sums(replicates * 3, 0.0);
+  std::vector<std::uint32_t> seeds(replicates);
+  for (std::size_t k = 0; k < replicates; ++k) seeds[k] = hashCombine(pixelSeed, static_cast<std::uint32_t>(k));
   std::vector<double> fractions;
   std::vector<dvec3> colors;
   CrossFitStopping stopping(s.replicates, 3, s.targetStderr);
@@ -53,17 +92,7 @@ MbEstimate estimateShutterAverage(const MbSettings& s, std::uint32_t pixelSeed, 
     // first 2^k points of a replicate fall one in each 1/2^k of the shutter, its first
     // 3 2^k three in each; doubling keeps that.
     const auto perReplicate = static_cast<std::size_t>(target - done);
-    fractions.clear();
-    for (std::size_t k = 0; k < replicates; ++k) {
-      const std::uint32_t seed = hashCombine(pixelSeed, static_cast<std::uint32_t>(k));
-      const OwenSobolSequence sobol(seed);
-      const RandomSequence random(seed);
-      for (int i = done; i < target; ++i) {
-        const auto index = static_cast<std::uint32_t>(i);
-        fractions.push_back(s.sampler == AoSampler::OwenSobol ? sobol.sample(index, 0)
-                                                               : random.sample(index, 0));
-      }
-    }
+    roundFractions(s.sampler, seeds, done, target, fractions);
     colors.assign(fractions.size(), dvec3(0.0));
     radiance(std::span<const double>(fractions), std::span<dvec3>(colors));
     for (std::size_t k = 0; k < replicates; ++k) {

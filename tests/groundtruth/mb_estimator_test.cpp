@@ -193,5 +193,31 @@ TEST(MbEstimator, TimesCoverTheShutterAndDifferPerPixel) {
   EXPECT_NE(first, second);
 }
 
+TEST(MbEstimator, RoundFractionsAreTheScalarSequencesBitForBit) {
+  // The 16-lane batches against OwenSobolSequence / RandomSequence one sample at a time:
+  // rounds under 16 (several replicates to a batch), of 16, and past 16 with a ragged end.
+  for (AoSampler sampler : {AoSampler::OwenSobol, AoSampler::Random}) {
+    for (int replicates : {2, 5, 16, 17, 256}) {
+      std::vector<std::uint32_t> seeds;
+      for (int k = 0; k < replicates; ++k) seeds.push_back(hashCombine(0x5eedu, static_cast<std::uint32_t>(k)));
+      for (const auto& [done, target] : std::vector<std::pair<int, int>>{{0, 1}, {0, 4}, {4, 8}, {8, 24}, {24, 48}, {16, 32}, {1000, 1037}}) {
+        std::vector<double> batched;
+        roundFractions(sampler, seeds, done, target, batched);
+        ASSERT_EQ(batched.size(), seeds.size() * static_cast<std::size_t>(target - done));
+        std::size_t j = 0;
+        for (const std::uint32_t seed : seeds) {
+          for (int i = done; i < target; ++i, ++j) {
+            const auto index = static_cast<std::uint32_t>(i);
+            const double scalar = sampler == AoSampler::OwenSobol ? OwenSobolSequence(seed).sample(index, 0)
+                                                                  : RandomSequence(seed).sample(index, 0);
+            ASSERT_EQ(batched[j], scalar) << toString(sampler) << ", " << replicates << " replicates, sample " << i
+                                          << " of [" << done << ", " << target << ")";
+          }
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fxt::mb_estimator_test

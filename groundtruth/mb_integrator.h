@@ -67,7 +67,9 @@ class MotionBlurIntegrator {
   std::optional<PinholeCamera> fixedCamera_;
   // The camera at the shutter center when it only translates over the shutter (a pan, a
   // dolly): its axes, and so a pixel's ray direction, are those of every sample's camera; only
-  // the origin moves (Scene::worldPosition). The same bits as a camera built per sample.
+  // the origin moves (Scene::worldPosition). The same bits as a camera built per sample, but
+  // for the sign of an axis component that is exactly zero: the per-sample product adds
+  // translation * 0 to it, whose sign follows the translation's.
   std::optional<PinholeCamera> translatingCamera_;
   // Where moving geometry can be; only with a fixed camera (else every pixel moves).
   std::optional<MotionFootprint> footprint_;

@@ -39,10 +39,10 @@ inline void roundFractions(AoSampler sampler, std::span<const std::uint32_t> see
   SampleBits bits;
   out.clear();
   if (round < kSampleLanes) {  // several sequences to a batch (under 16 * 256 lanes in all)
-    const int total = static_cast<int>(seeds.size()) * round;
+    const int sequences = static_cast<int>(seeds.size());
+    const int total = sequences * round;
+    const auto d = static_cast<std::uint32_t>(done);
     for (int first = 0; first < total; first += kSampleLanes) {
-      const int sequences = static_cast<int>(seeds.size());
-      const auto d = static_cast<std::uint32_t>(done);
       if (sobol) {
         owenSobol2(seeds.data(), sequences, first, round, d, bits);
       } else {

@@ -158,21 +158,20 @@ float RayScene::embreeTime(double frameTime) const {
   return static_cast<float>(std::clamp((frameTime - open) / exposure, 0.0, 1.0));
 }
 
+const RayScene::InstanceFrame* RayScene::cachedFrame(int instance, double frameTime) const {
+  const bool cached = motion(instance).steps.size() == 1 || frameTime == scene_.shutter.center;
+  return cached ? &centerFrames_[static_cast<std::size_t>(instance)] : nullptr;
+}
+
 RayScene::InstanceFrame RayScene::instanceFrame(int instance, double frameTime) const {
-  const MotionSteps& m = motion(instance);
-  if (m.steps.size() == 1 || frameTime == scene_.shutter.center) {
-    return centerFrames_[static_cast<std::size_t>(instance)];
-  }
-  const dmat4 toWorld = m.at(frameTime);
+  if (const InstanceFrame* frame = cachedFrame(instance, frameTime)) return *frame;
+  const dmat4 toWorld = motion(instance).at(frameTime);
   return {toWorld, glm::inverse(toWorld)};
 }
 
 dmat4 RayScene::instanceToWorld(int instance, double frameTime) const {
-  const MotionSteps& m = motion(instance);
-  if (m.steps.size() == 1 || frameTime == scene_.shutter.center) {
-    return centerFrames_[static_cast<std::size_t>(instance)].toWorld;
-  }
-  return m.at(frameTime);
+  if (const InstanceFrame* frame = cachedFrame(instance, frameTime)) return frame->toWorld;
+  return motion(instance).at(frameTime);
 }
 
 std::optional<RayHit> RayScene::intersect(const dvec3& origin, const dvec3& direction,

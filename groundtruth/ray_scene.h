@@ -74,6 +74,10 @@ class RayScene {
   [[nodiscard]] double buildSeconds() const { return buildSeconds_; }
 
  private:
+  // The instance's center frame where it holds at frameTime (a static instance, or the
+  // shutter center itself); nullptr where the frame must be evaluated.
+  [[nodiscard]] const InstanceFrame* cachedFrame(int instance, double frameTime) const;
+
   const Scene& scene_;
   EmbreeDevice& device_;
   std::vector<RTCScene> meshScenes_;

@@ -8,7 +8,6 @@
 
 #include "core/progress.h"
 #include "core/timer.h"
-#include "groundtruth/surface.h"
 
 namespace fxt {
 
@@ -18,7 +17,7 @@ constexpr std::uint32_t kMotionBlurSalt = 0x6d622d31u;  // "mb-1": pixels' seeds
 }  // namespace
 
 MotionBlurIntegrator::MotionBlurIntegrator(const RayScene& rays, MbSettings settings)
-    : rays_(rays), settings_(settings) {
+    : rays_(rays), settings_(settings), normals_(rays) {
   settings_.validate();
   const Scene& scene = rays_.scene();
   FXT_CHECK_MSG(!settings_.exposure || *settings_.exposure == scene.shutter.exposure,
@@ -31,6 +30,7 @@ MotionBlurIntegrator::MotionBlurIntegrator(const RayScene& rays, MbSettings sett
     footprint_.emplace(rays_);
   } else if (scene.nodeOnlyTranslatesWithin(scene.camera.node, shutter.open(), shutter.close())) {
     translatingCamera_.emplace(scene, shutter.center);
+    cameraOrigin_.emplace(scene, scene.camera.node);
   }
 }
 
@@ -42,8 +42,7 @@ std::uint32_t MotionBlurIntegrator::pixelSeed(std::uint32_t seed, int x, int y) 
 Ray MotionBlurIntegrator::cameraRay(double px, double py, double frameTime) const {
   if (fixedCamera_) return fixedCamera_->ray(px, py);
   if (translatingCamera_) {
-    const Scene& scene = rays_.scene();
-    return {scene.worldPosition(scene.camera.node, frameTime), translatingCamera_->ray(px, py).direction};
+    return {cameraOrigin_->at(frameTime), translatingCamera_->ray(px, py).direction};
   }
   // Any other moving camera is evaluated exactly at each sample's time: about 100 ns a sample
   // (bench/README.md). Interpolating it would save that at the price of exactness, which is
@@ -58,7 +57,7 @@ vec3 MotionBlurIntegrator::radiance(double px, double py, double frameTime) cons
 vec3 MotionBlurIntegrator::radiance(const Ray& ray, double frameTime) const {
   const auto hit = rays_.intersect(ray.origin, ray.direction, frameTime);
   if (!hit) return rays_.scene().background;
-  return shadeHit(rays_, *hit, ray.direction, frameTime);
+  return shadeHit(rays_, normals_, *hit, ray.direction, frameTime);
 }
 
 std::optional<MbEstimate> MotionBlurIntegrator::stillPixel(double px, double py) const {
@@ -69,7 +68,7 @@ std::optional<MbEstimate> MotionBlurIntegrator::stillPixel(double px, double py)
   const auto hit = rays_.intersect(ray.origin, ray.direction, tc);
   if (footprint_->reaches(ray, hit ? static_cast<double>(hit->distance) : kInfinity)) return std::nullopt;
   MbEstimate e;
-  e.color = dvec3(hit ? shadeHit(rays_, *hit, ray.direction, tc) : scene.background);
+  e.color = dvec3(hit ? shadeHit(rays_, normals_, *hit, ray.direction, tc) : scene.background);
   e.samples = 1;
   return e;
 }
@@ -89,7 +88,7 @@ MbEstimate MotionBlurIntegrator::estimate(double px, double py, std::uint32_t pi
           const double t = shutter.open() + shutter.exposure * fractions[i];
           // A translating camera keeps the pixel's direction: only the origin is per sample.
           colors[i] = dvec3(translatingCamera_
-                                ? radiance({scene.worldPosition(scene.camera.node, t), direction}, t)
+                                ? radiance({cameraOrigin_->at(t), direction}, t)
                                 : radiance(px, py, t));
         }
         traced += fractions.size();

@@ -3,6 +3,9 @@
 // shading of that point. Shared by the G-buffer and the ground-truth integrators.
 #pragma once
 
+#include <cstddef>
+#include <vector>
+
 #include "core/math.h"
 #include "groundtruth/ray_scene.h"
 
@@ -29,5 +32,27 @@ vec3 shade(const Scene& scene, const SurfacePoint& point);
 // alone: no position in double and no inverse transform of a moving instance, which the
 // motion-blur truth's every sample would pay for nothing.
 vec3 shadeHit(const RayScene& rays, const RayHit& hit, const dvec3& rayDirection, double frameTime);
+
+// The unit world-space normals of the triangles of static instances, made once as every hit
+// makes its own (the same bits): the motion-blur truth shades every sample's hit, and that
+// hit's transform, cross product, square root and divisions were 12% of its time on boombox
+// (bench/README.md). Instances past `maxTriangles` in all are left out (24 bytes a triangle).
+class StaticNormals {
+ public:
+  explicit StaticNormals(const RayScene& rays, std::size_t maxTriangles = std::size_t{1} << 22);
+  // The triangle's normal before it is turned to face a ray, or nullptr where its instance
+  // moves or was left out, or the triangle has no area.
+  [[nodiscard]] const dvec3* find(int instance, int primitive) const;
+
+ private:
+  static constexpr std::size_t kNone = ~std::size_t{0};
+  std::vector<std::size_t> first_;  // per instance: its first triangle's index, or kNone
+  std::vector<dvec3> normals_;      // 0 where a triangle has no area
+};
+
+// shadeHit(rays, hit, rayDirection, frameTime), the same bits, the normal from `normals`
+// where it has it.
+vec3 shadeHit(const RayScene& rays, const StaticNormals& normals, const RayHit& hit, const dvec3& rayDirection,
+              double frameTime);
 
 }  // namespace fxt

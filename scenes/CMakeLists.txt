@@ -3,6 +3,7 @@
 add_library(fxtruth_scenes
   transform_track.cpp
   scene.cpp
+  node_origin.cpp
   mesh_validation.cpp
   gltf_loader.cpp
   json_fields.cpp

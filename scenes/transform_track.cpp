@@ -56,13 +56,21 @@ bool Keyframes<T>::changesWithin(double t0, double t1) const {
 template struct Keyframes<dvec3>;
 template struct Keyframes<dquat>;
 
+dvec3 TransformTrack::translationAt(double t) const {
+  const dvec3 keyed = translationKeys.empty() ? rest.translation : translationKeys.evaluate(t);
+  return keyed + linearVelocity * (t - referenceTime);
+}
+
+bool TransformTrack::linearPartConstant() const {
+  return rotationKeys.times.size() <= 1 && scaleKeys.times.size() <= 1 && angularVelocity == dvec3(0.0);
+}
+
 Trs TransformTrack::evaluate(double t) const {
   Trs pose = rest;
-  if (!translationKeys.empty()) pose.translation = translationKeys.evaluate(t);
+  pose.translation = translationAt(t);
   if (!rotationKeys.empty()) pose.rotation = rotationKeys.evaluate(t);
   if (!scaleKeys.empty()) pose.scale = scaleKeys.evaluate(t);
   const double dt = t - referenceTime;
-  pose.translation += linearVelocity * dt;
   const double rate = glm::length(angularVelocity);
   if (rate > 0.0) {
     pose.rotation = glm::normalize(glm::angleAxis(rate * dt, angularVelocity / rate) * pose.rotation);

@@ -45,6 +45,12 @@ struct TransformTrack {
   Keyframes<dvec3> scaleKeys;
 
   [[nodiscard]] Trs evaluate(double t) const;
+  // evaluate(t).translation alone, the same bits.
+  [[nodiscard]] dvec3 translationAt(double t) const;
+  // True when rotation and scale come out with the same bits at every t (no keys that could
+  // change them, no spin): evaluate(t).matrix()'s first three columns are then one value.
+  // Stricter than orientationStaticWithin, which takes keys of equal values as holding.
+  [[nodiscard]] bool linearPartConstant() const;
   // True when the local transform is the same at every t in [t0, t1].
   [[nodiscard]] bool isStaticWithin(double t0, double t1) const;
   // True when rotation and scale are the same at every t in [t0, t1]: only the translation

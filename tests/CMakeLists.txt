@@ -28,7 +28,7 @@ fxtruth_test(groundtruth_tests
   SOURCES groundtruth/gbuffer_test.cpp groundtruth/motion_steps_test.cpp
           groundtruth/ao_integrator_test.cpp groundtruth/ao_estimator_test.cpp
           groundtruth/ao_statistics_test.cpp groundtruth/heightfield_ao_test.cpp
-          groundtruth/gt_cache_test.cpp
+          groundtruth/gt_cache_test.cpp groundtruth/surface_test.cpp
           groundtruth/mb_estimator_test.cpp groundtruth/mb_integrator_test.cpp
           groundtruth/mb_truth_test.cpp groundtruth/motion_footprint_test.cpp
           groundtruth/memory_estimate_test.cpp

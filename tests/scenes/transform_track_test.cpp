@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cstdint>
+#include <vector>
+
+#include "scenes/node_origin.h"
 #include "scenes/scene.h"
 
 namespace fxt::transform_track_test {
@@ -146,6 +151,74 @@ TEST(Scene, OnlyTranslatesWithinWalksTheWholeChain) {
   scene.nodes[0].track.angularVelocity = {0, 0.1, 0};  // the rig turns: so does the leaf
   EXPECT_FALSE(scene.nodeOnlyTranslatesWithin(2, 0.25, 0.75));
   EXPECT_TRUE(scene.nodeOnlyTranslatesWithin(2, 0.5, 0.5));
+}
+
+// The same bits, not merely equal values: -0.0 and 0.0 count as different.
+bool sameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+
+TEST(TransformTrack, TranslationAtIsEvaluatesTranslationBitForBit) {
+  TransformTrack keyed;
+  keyed.translationKeys.times = {0.1, 0.4, 0.9};
+  keyed.translationKeys.values = {{-0.0, 1, 2}, {0.3, -0.0, 2.0}, {-1.0, 0.25, -0.0}};
+  TransformTrack drifting;
+  drifting.rest.translation = {-0.0, 7.5, -2.0};
+  drifting.linearVelocity = {0.0, -0.3, 1e-9};
+  TransformTrack both = keyed;
+  both.linearVelocity = {0.25, 0.0, -0.5};
+  both.rotationKeys.times = {0.0, 1.0};
+  both.rotationKeys.values = {dquat(1, 0, 0, 0), glm::angleAxis(0.5, dvec3(0, 1, 0))};
+  for (const TransformTrack* track : {&keyed, &drifting, &both}) {
+    for (int i = -8; i <= 72; ++i) {
+      const double t = i / 64.0;
+      const dvec3 a = track->translationAt(t), b = track->evaluate(t).translation;
+      for (int c = 0; c < 3; ++c) ASSERT_TRUE(sameBits(a[c], b[c])) << "t " << t << ": " << a[c] << " vs " << b[c];
+    }
+  }
+}
+
+TEST(TransformTrack, LinearPartConstantOnlyWhereNoKeyOrSpinCanMoveIt) {
+  TransformTrack track;
+  track.rest.rotation = glm::angleAxis(0.3, dvec3(1, 0, 0));
+  track.translationKeys.times = {0.0, 1.0};
+  track.translationKeys.values = {{0, 0, 0}, {1, 2, 3}};
+  track.linearVelocity = {1, 0, 0};
+  EXPECT_TRUE(track.linearPartConstant()) << "translation alone moves";
+  track.rotationKeys.times = {0.5};
+  track.rotationKeys.values = {glm::angleAxis(0.2, dvec3(0, 0, 1))};
+  EXPECT_TRUE(track.linearPartConstant()) << "one key holds for all time";
+  track.rotationKeys.times = {0.0, 1.0};
+  track.rotationKeys.values = {dquat(1, 0, 0, 0), dquat(1, 0, 0, 0)};
+  EXPECT_FALSE(track.linearPartConstant()) << "a slerp between equal keys need not give their bits";
+  track.rotationKeys = {};
+  track.scaleKeys.times = {0.0, 1.0};
+  track.scaleKeys.values = {dvec3(1.0), dvec3(2.0)};
+  EXPECT_FALSE(track.linearPartConstant());
+  track.scaleKeys = {};
+  track.angularVelocity = {0, 0.1, 0};
+  EXPECT_FALSE(track.linearPartConstant());
+}
+
+TEST(NodeOrigin, IsWorldPositionBitForBit) {
+  // translatingChain, then with a root that turns on keys (evaluated whole at every t) and a
+  // middle that holds a -0.0 under a zero velocity (its sign follows t - referenceTime).
+  Scene scene = translatingChain();
+  std::vector<Scene> scenes{scene};
+  scene.nodes[0].track.rotationKeys.times = {0.0, 1.0};
+  scene.nodes[0].track.rotationKeys.values = {scene.nodes[0].track.rest.rotation, dquat(1, 0, 0, 0)};
+  scene.nodes[1].track.translationKeys = {};
+  scene.nodes[1].track.rest.translation = {-0.0, 0.5, -0.0};
+  scene.nodes[1].track.linearVelocity = {0.0, 0.0, 0.0};
+  scenes.push_back(scene);
+  for (const Scene& s : scenes) {
+    for (int node = 0; node < 3; ++node) {
+      const NodeOrigin origin(s, node);
+      for (int i = -4; i <= 68; ++i) {
+        const double t = i / 64.0 + 1e-3 * i;
+        const dvec3 a = origin.at(t), b = s.worldPosition(node, t);
+        for (int c = 0; c < 3; ++c) ASSERT_TRUE(sameBits(a[c], b[c])) << "node " << node << ", t " << t;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -303,6 +303,89 @@ void SampleBatch(benchmark::State& state) {
 // (packet width: 0 = native, 8, 16; single-ray loop too)
 BENCHMARK(AoRaysVsBare)->Args({0, 1})->Args({8, 0})->Args({16, 0})->Unit(benchmark::kSecond)->UseRealTime()->Iterations(3);
 BENCHMARK(SampleBatch)->ArgName("directions")->Arg(0)->Arg(1);
+// Why a height-field ray costs more than a truth ray: the same single rays (cornell-box
+// 640x360, every third pixel each way, 64 cosine-distributed directions to 1 m) through the
+// height-field mesh and through the scene, split by whether the height field blocks them; one
+// thread, the fastest of three rounds each, ns per ray.
+void HeightFieldRayClasses(benchmark::State& state) {
+  Scene scene = loadScene("cornell-box");
+  scene.resolution = {640, 360};
+  EmbreeDevice device;
+  const RayScene rays(scene, device);
+  const Image gbuffer = renderGBuffer(rays);
+  const PinholeCamera camera(scene, scene.shutter.center);
+  const HeightFieldMesh mesh(gbuffer, camera, 1.0);
+  const auto depth = gbuffer.channel(gbuffer::kDepth);
+  std::span<const float> pos[3], nor[3];
+  for (int c = 0; c < 3; ++c) { pos[c] = gbuffer.channel(gbuffer::kPosition[c]); nor[c] = gbuffer.channel(gbuffer::kNormal[c]); }
+  struct R { vec3 o, d; };
+  std::vector<R> all;
+  std::uint32_t rng = 12345;
+  auto next = [&] { rng = rng * 1664525u + 1013904223u; return (rng >> 8) * (1.0 / 16777216.0); };
+  for (int y = 1; y < 360; y += 3) for (int x = 1; x < 640; x += 3) {
+    const std::size_t k = static_cast<std::size_t>(y) * 640 + static_cast<std::size_t>(x);
+    if (!std::isfinite(depth[k])) continue;
+    const dvec3 q(pos[0][k], pos[1][k], pos[2][k]), n = glm::normalize(dvec3(nor[0][k], nor[1][k], nor[2][k]));
+    const dvec3 o = q + n * AmbientOcclusionIntegrator::rayOffset(q);
+    const glm::dmat3 b = basisAround(n);
+    for (int i = 0; i < 64; ++i) {
+      const double u1 = next(), u2 = next(), r = std::sqrt(u1), phi = 2 * kPi * u2;
+      const dvec3 d = b * dvec3(r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0, 1 - u1)));
+      all.push_back({vec3(o), vec3(glm::normalize(d))});
+    }
+  }
+  auto trace = [&](RTCScene s, const std::vector<R>& rs, std::vector<float>* out) {
+    RTCIntersectContext ctx; rtcInitIntersectContext(&ctx);
+    Stopwatch w;
+    for (const R& r : rs) {
+      RTCRayHit h{};
+      h.ray.org_x = r.o.x, h.ray.org_y = r.o.y, h.ray.org_z = r.o.z;
+      h.ray.dir_x = r.d.x, h.ray.dir_y = r.d.y, h.ray.dir_z = r.d.z;
+      h.ray.tnear = 0, h.ray.tfar = 1.0f, h.ray.mask = ~0u, h.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(s, &ctx, &h);
+      if (out) out->push_back(h.hit.geomID == RTC_INVALID_GEOMETRY_ID ? kInfinity : h.ray.tfar);
+    }
+    return w.seconds();
+  };
+  std::vector<float> hf, tr;
+  for (auto _ : state) {
+    hf.clear(); tr.clear();
+    trace(mesh.handle(), all, &hf);
+    trace(rays.handle(scene.shutter.center), all, &tr);
+    std::vector<R> hfHit, hfMiss, bothMiss;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      (hf[i] < kInfinity ? hfHit : hfMiss).push_back(all[i]);
+      if (hf[i] == kInfinity && tr[i] == kInfinity) bothMiss.push_back(all[i]);
+    }
+    double best[8];  // all, then the height field's hits, its misses, and what both miss: mesh, scene
+    for (double& b : best) b = kInfinity;
+    for (int round = 0; round < 3; ++round) {
+      best[0] = std::min(best[0], trace(mesh.handle(), all, nullptr));
+      best[1] = std::min(best[1], trace(rays.handle(scene.shutter.center), all, nullptr));
+      best[2] = std::min(best[2], trace(mesh.handle(), hfHit, nullptr));
+      best[3] = std::min(best[3], trace(rays.handle(scene.shutter.center), hfHit, nullptr));
+      best[4] = std::min(best[4], trace(mesh.handle(), hfMiss, nullptr));
+      best[5] = std::min(best[5], trace(rays.handle(scene.shutter.center), hfMiss, nullptr));
+      best[6] = std::min(best[6], trace(mesh.handle(), bothMiss, nullptr));
+      best[7] = std::min(best[7], trace(rays.handle(scene.shutter.center), bothMiss, nullptr));
+    }
+    auto ns = [&](double s, std::size_t n) { return 1e9 * s / static_cast<double>(n); };
+    state.counters["rays"] = static_cast<double>(all.size());
+    state.counters["hf_hit_frac"] = static_cast<double>(hfHit.size()) / static_cast<double>(all.size());
+    state.counters["all_hf_ns"] = ns(best[0], all.size());
+    state.counters["all_truth_ns"] = ns(best[1], all.size());
+    state.counters["hfhit_hf_ns"] = ns(best[2], hfHit.size());
+    state.counters["hfhit_truth_ns"] = ns(best[3], hfHit.size());
+    state.counters["hfmiss_hf_ns"] = ns(best[4], hfMiss.size());
+    state.counters["hfmiss_truth_ns"] = ns(best[5], hfMiss.size());
+    state.counters["bothmiss_hf_ns"] = ns(best[6], bothMiss.size());
+    state.counters["bothmiss_truth_ns"] = ns(best[7], bothMiss.size());
+    std::size_t trHit = 0; for (float t : tr) trHit += t < kInfinity;
+    state.counters["truth_hit_frac"] = static_cast<double>(trHit) / static_cast<double>(all.size());
+  }
+}
+BENCHMARK(HeightFieldRayClasses)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
 BENCHMARK(HeightFieldVsTruth)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(AoToStderr, owen_sobol, AoSampler::OwenSobol)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 BENCHMARK_CAPTURE(AoToStderr, random, AoSampler::Random)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);

@@ -16,6 +16,7 @@ add_library(fxtruth_effects
   vulkan/gpu_buffer.cpp
   vulkan/buffer_pool.cpp
   vulkan/gpu_image.cpp
+  vulkan/pipeline_memo.cpp
   vulkan/compute_pipeline.cpp
   vulkan/command_recorder.cpp
   vulkan/timestamp_pool.cpp

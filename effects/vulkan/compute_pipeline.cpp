@@ -46,6 +46,18 @@ SpecializationConstants& SpecializationConstants::set(std::uint32_t id, bool val
   return *this;
 }
 
+std::string SpecializationConstants::bytes() const {
+  std::string out;
+  for (const VkSpecializationMapEntry& e : entries_) {
+    out.append(reinterpret_cast<const char*>(&e.constantID), sizeof e.constantID);
+    out.append(reinterpret_cast<const char*>(&e.offset), sizeof e.offset);
+    const auto size = static_cast<std::uint32_t>(e.size);
+    out.append(reinterpret_cast<const char*>(&size), sizeof size);
+  }
+  out.append(reinterpret_cast<const char*>(data_.data()), data_.size());
+  return out;
+}
+
 VkSpecializationInfo SpecializationConstants::info() const {
   VkSpecializationInfo info{};
   info.mapEntryCount = static_cast<std::uint32_t>(entries_.size());
@@ -55,15 +67,29 @@ VkSpecializationInfo SpecializationConstants::info() const {
   return info;
 }
 
-ComputePipeline::ComputePipeline(const VulkanContext& context, const ComputePipelineDesc& desc)
-    : name_(desc.name), bindings_(desc.bindings), pushConstantBytes_(desc.pushConstantBytes) {
-  const VkDevice device = context.device();
-  if (desc.pushConstantBytes > context.limits().maxPushConstantsSize) {
-    throw makeError("pipeline {}: {} bytes of push constants, the device allows {}", desc.name,
-                    desc.pushConstantBytes, context.limits().maxPushConstantsSize);
-  }
-  FXT_CHECK_MSG(!desc.spirv.empty(), "pipeline {}: no SPIR-V", desc.name);
+namespace {
 
+// Everything that defines a pipeline, as bytes (not its name: two passes of one definition
+// share the compiled code).
+std::string identity(const ComputePipelineDesc& desc) {
+  std::string key;
+  auto append = [&key](const void* data, std::size_t bytes) {
+    key.append(static_cast<const char*>(data), bytes);
+  };
+  append(&desc.pushConstantBytes, sizeof desc.pushConstantBytes);
+  const auto bindings = static_cast<std::uint32_t>(desc.bindings.size());
+  append(&bindings, sizeof bindings);
+  for (const DescriptorKind kind : desc.bindings) append(&kind, sizeof kind);
+  const std::string specialization = desc.specialization.bytes();
+  const auto specializationBytes = static_cast<std::uint32_t>(specialization.size());
+  append(&specializationBytes, sizeof specializationBytes);
+  key += specialization;
+  append(desc.spirv.data(), desc.spirv.size_bytes());
+  return key;
+}
+
+PipelineMemo::Objects make(const VulkanContext& context, const ComputePipelineDesc& desc) {
+  const VkDevice device = context.device();
   std::vector<VkDescriptorSetLayoutBinding> bindings;
   for (std::size_t i = 0; i < desc.bindings.size(); ++i) {
     VkDescriptorSetLayoutBinding b{};
@@ -79,7 +105,8 @@ ComputePipeline::ComputePipeline(const VulkanContext& context, const ComputePipe
   setInfo.pBindings = bindings.data();
   VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
   FXT_VK_CHECK(vkCreateDescriptorSetLayout(device, &setInfo, nullptr, &setLayout));
-  setLayout_ = UniqueDescriptorSetLayout(device, setLayout);
+  PipelineMemo::Objects objects;
+  objects.setLayout = UniqueDescriptorSetLayout(device, setLayout);
 
   VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, desc.pushConstantBytes};
   auto layoutInfo =
@@ -90,7 +117,7 @@ ComputePipeline::ComputePipeline(const VulkanContext& context, const ComputePipe
   layoutInfo.pPushConstantRanges = &range;
   VkPipelineLayout layout = VK_NULL_HANDLE;
   FXT_VK_CHECK(vkCreatePipelineLayout(device, &layoutInfo, nullptr, &layout));
-  layout_ = UniquePipelineLayout(device, layout);
+  objects.layout = UniquePipelineLayout(device, layout);
 
   auto moduleInfo = vkStruct<VkShaderModuleCreateInfo>(VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO);
   moduleInfo.codeSize = desc.spirv.size_bytes();
@@ -121,7 +148,20 @@ ComputePipeline::ComputePipeline(const VulkanContext& context, const ComputePipe
   }
   if (r != VK_SUCCESS)
     throw makeError("pipeline {}: vkCreateComputePipelines failed: {}", desc.name, resultName(r));
-  pipeline_ = UniquePipeline(device, pipeline);
+  objects.pipeline = UniquePipeline(device, pipeline);
+  return objects;
+}
+
+}  // namespace
+
+ComputePipeline::ComputePipeline(const VulkanContext& context, const ComputePipelineDesc& desc)
+    : name_(desc.name), bindings_(desc.bindings), pushConstantBytes_(desc.pushConstantBytes) {
+  if (desc.pushConstantBytes > context.limits().maxPushConstantsSize) {
+    throw makeError("pipeline {}: {} bytes of push constants, the device allows {}", desc.name,
+                    desc.pushConstantBytes, context.limits().maxPushConstantsSize);
+  }
+  FXT_CHECK_MSG(!desc.spirv.empty(), "pipeline {}: no SPIR-V", desc.name);
+  objects_ = context.pipelines().find(identity(desc), [&] { return make(context, desc); });
 }
 
 }  // namespace fxt::vk

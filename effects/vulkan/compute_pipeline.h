@@ -1,13 +1,16 @@
 // A compute pipeline from SPIR-V: its descriptor set layout (set 0, one binding per resource),
-// push-constant range and specialization constants, built through the context's pipeline cache.
+// push-constant range and specialization constants, built through the context's pipeline cache
+// once per definition and process (VulkanContext::pipelines).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "effects/vulkan/pipeline_memo.h"
 #include "effects/vulkan/vk_handle.h"
 
 namespace fxt::vk {
@@ -21,6 +24,8 @@ enum class DescriptorKind { StorageImage, StorageBuffer, UniformBuffer };
 // Values for a shader's layout(constant_id = N) constants; ids the shader lacks are ignored.
 class SpecializationConstants {
  public:
+  // Its entries and values as bytes: a part of a pipeline's identity.
+  [[nodiscard]] std::string bytes() const;
   SpecializationConstants& set(std::uint32_t id, std::int32_t value);
   SpecializationConstants& set(std::uint32_t id, float value);
   SpecializationConstants& set(std::uint32_t id, bool value);  // as a VkBool32
@@ -46,9 +51,9 @@ class ComputePipeline {
  public:
   ComputePipeline(const VulkanContext& context, const ComputePipelineDesc& desc);
 
-  [[nodiscard]] VkPipeline handle() const { return pipeline_.get(); }
-  [[nodiscard]] VkPipelineLayout layout() const { return layout_.get(); }
-  [[nodiscard]] VkDescriptorSetLayout setLayout() const { return setLayout_.get(); }
+  [[nodiscard]] VkPipeline handle() const { return objects_->pipeline.get(); }
+  [[nodiscard]] VkPipelineLayout layout() const { return objects_->layout.get(); }
+  [[nodiscard]] VkDescriptorSetLayout setLayout() const { return objects_->setLayout.get(); }
   [[nodiscard]] const std::vector<DescriptorKind>& bindings() const { return bindings_; }
   [[nodiscard]] std::uint32_t pushConstantBytes() const { return pushConstantBytes_; }
   [[nodiscard]] const std::string& name() const { return name_; }
@@ -57,9 +62,7 @@ class ComputePipeline {
   std::string name_;
   std::vector<DescriptorKind> bindings_;
   std::uint32_t pushConstantBytes_;
-  UniqueDescriptorSetLayout setLayout_;
-  UniquePipelineLayout layout_;
-  UniquePipeline pipeline_;
+  std::shared_ptr<const PipelineMemo::Objects> objects_;
 };
 
 }  // namespace fxt::vk

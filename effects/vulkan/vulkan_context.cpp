@@ -251,6 +251,8 @@ VulkanContext::VulkanContext(const VulkanOptions& options)
 VulkanContext::~VulkanContext() {
   // Nothing may still run on the device while its objects are destroyed.
   if (device_.get() != VK_NULL_HANDLE) vkDeviceWaitIdle(device_.get());
+  spdlog::debug("vulkan: {} pipelines made, {} more shared", pipelines_->made(), pipelines_->found());
+  pipelines_.reset();
   buffers_.reset();
   pipelineCache_.reset();
   commandPool_.reset();

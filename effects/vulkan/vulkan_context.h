@@ -15,6 +15,7 @@
 #include "effects/vulkan/buffer_pool.h"
 #include "effects/vulkan/device_selection.h"
 #include "effects/vulkan/pipeline_cache.h"
+#include "effects/vulkan/pipeline_memo.h"
 #include "effects/vulkan/shader_timeout.h"
 #include "effects/vulkan/vk_handle.h"
 
@@ -66,6 +67,9 @@ class VulkanContext {
   [[nodiscard]] UniqueCommandBuffer allocateCommandBuffer() const;
   // Staging and fill buffers kept between submissions (a cache: logically const).
   [[nodiscard]] BufferPool& buffers() const { return *buffers_; }
+  // The pipelines made so far, shared by every ComputePipeline of the same definition (a
+  // cache: logically const).
+  [[nodiscard]] PipelineMemo& pipelines() const { return *pipelines_; }
   // Submits one recorded command buffer and blocks until the device has finished it. If it has
   // not finished within the shader timeout, the process ends with exit code 2 and the message
   // "<describeStuck()> did not finish within N s": the device is still using every resource of
@@ -96,6 +100,7 @@ class VulkanContext {
   UniqueCommandPool commandPool_;
   std::unique_ptr<PipelineCache> pipelineCache_;
   std::unique_ptr<BufferPool> buffers_;
+  std::unique_ptr<PipelineMemo> pipelines_ = std::make_unique<PipelineMemo>();
 };
 
 }  // namespace fxt::vk

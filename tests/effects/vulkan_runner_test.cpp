@@ -26,6 +26,7 @@
 #include "effects/vulkan/device_selection.h"
 #include "effects/vulkan/glsl_compiler.h"
 #include "effects/vulkan/output_check.h"
+#include "effects/vulkan/pipeline_memo.h"
 #include "effects/vulkan/shader_timeout.h"
 #include "effects/vulkan/timestamp_pool.h"
 #include "effects/vulkan/vk_result.h"
@@ -241,6 +242,97 @@ std::string cacheFile(const std::string& blob) {
 }
 
 // A cache saved by one context is read back by the next, with nothing left beside it.
+// out[i] = in[i] * SCALE + push.offset through `pipeline`, for four values.
+std::vector<float> scaled(const VulkanContext& context, const ComputePipeline& pipeline) {
+  const std::vector<float> input{1.0f, 2.0f, 3.0f, 4.0f};
+  const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
+                                   VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+  GpuBuffer a(context, 16, usage, BufferMemory::DeviceLocal);
+  GpuBuffer b(context, 16, usage, BufferMemory::DeviceLocal);
+  CommandRecorder commands(context);
+  commands.upload(a, std::as_bytes(std::span(input)));
+  struct {
+    float offset;
+    std::uint32_t count;
+  } push{0.5f, 4};
+  const Resource resources[] = {&a, &b};
+  commands.dispatch(pipeline, resources, std::as_bytes(std::span(&push, 1)), 1, 1);
+  const Readback back = commands.download(b);
+  commands.submitAndWait();
+  std::vector<float> out(4);
+  std::memcpy(out.data(), commands.read(back).data(), 16);
+  return out;
+}
+
+TEST(PipelineMemo, OneDefinitionIsMadeOnceWhateverItIsCalled) {
+  fxt::testing::TempDir dir;
+  dir.write("scale.comp", R"(#version 460
+layout(local_size_x = 64) in;
+layout(constant_id = 7) const float SCALE = 1.0;
+layout(push_constant) uniform Push { float offset; uint count; } push;
+layout(set = 0, binding = 0) readonly buffer In { float v[]; } src;
+layout(set = 0, binding = 1) buffer Out { float v[]; } dst;
+void main() {
+  uint i = gl_GlobalInvocationID.x;
+  if (i < push.count) dst.v[i] = src.v[i] * SCALE + push.offset;
+}
+)");
+  VulkanOptions options;
+  options.pipelineCacheDir.clear();
+  const VulkanContext context(options);
+  const CompiledShader shader = GlslCompiler(dir.path()).compile("scale.comp");
+  auto desc = [&](const char* name, float scale) {
+    ComputePipelineDesc d;
+    d.name = name;
+    d.spirv = shader.spirv;
+    d.bindings = {DescriptorKind::StorageBuffer, DescriptorKind::StorageBuffer};
+    d.pushConstantBytes = 8;
+    d.specialization.set(7, scale);
+    return d;
+  };
+  const ComputePipeline first(context, desc("first", 3.0f));
+  const ComputePipeline again(context, desc("again", 3.0f));
+  EXPECT_EQ(first.handle(), again.handle());
+  EXPECT_EQ(first.layout(), again.layout());
+  EXPECT_EQ(again.name(), "again") << "errors and timings keep each pass's own name";
+  EXPECT_EQ(context.pipelines().made(), 1u);
+  EXPECT_EQ(context.pipelines().found(), 1u);
+  // Another specialization constant is another pipeline, and each computes with its own.
+  const ComputePipeline other(context, desc("other", 2.0f));
+  EXPECT_NE(other.handle(), first.handle());
+  EXPECT_EQ(context.pipelines().made(), 2u);
+  EXPECT_THAT(scaled(context, again), ::testing::ElementsAre(3.5f, 6.5f, 9.5f, 12.5f));
+  EXPECT_THAT(scaled(context, other), ::testing::ElementsAre(2.5f, 4.5f, 6.5f, 8.5f));
+  // So is another layout of the same code.
+  ComputePipelineDesc wider = desc("wider", 3.0f);
+  wider.pushConstantBytes = 16;
+  EXPECT_NE(ComputePipeline(context, wider).handle(), first.handle());
+  EXPECT_EQ(context.pipelines().made(), 3u);
+}
+
+TEST(PipelineMemo, KeepsTheMostRecentlyUsedAndNothingThatFailed) {
+  PipelineMemo memo(2);
+  int made = 0;
+  auto make = [&made] {
+    ++made;
+    return PipelineMemo::Objects{};
+  };
+  const auto a = memo.find("a", make);
+  (void)memo.find("b", make);
+  EXPECT_EQ(memo.find("a", make), a) << "a found again, and now the most recent";
+  const auto c = memo.find("c", make);  // b, the least recent, goes
+  EXPECT_EQ(made, 3);
+  EXPECT_EQ(memo.find("a", make), a);
+  (void)memo.find("b", make);  // made again; c goes
+  EXPECT_EQ(made, 4);
+  EXPECT_EQ(c.use_count(), 1) << "what was evicted lives on with whoever holds it";
+  EXPECT_THROW((void)memo.find("x", []() -> PipelineMemo::Objects { throw Error("no"); }), Error);
+  (void)memo.find("x", make);
+  EXPECT_EQ(made, 5) << "a failed make is not kept";
+  EXPECT_EQ(memo.made(), 5u);
+  EXPECT_EQ(memo.found(), 2u);
+}
+
 TEST(VulkanRunner, PipelineCacheIsWrittenAndReadBack) {
   fxt::testing::TempDir dir;
   VulkanOptions options;

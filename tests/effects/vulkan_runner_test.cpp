@@ -157,11 +157,8 @@ TEST(VulkanRunner, ImagesAndBuffersGoUpAndComeBackUnchanged) {
   }
 }
 
-// out[i] = in[i] * SCALE (specialization constant) + push.offset, over two dispatches with a
-// barrier between them; and the pass is timed.
-TEST(VulkanRunner, SpecializationAndPushConstantsReachTheShader) {
-  fxt::testing::TempDir dir;
-  dir.write("scale.comp", R"(#version 460
+// out[i] = in[i] * SCALE (a specialization constant) + push.offset.
+constexpr const char* kScaleShader = R"(#version 460
 layout(local_size_x = 64) in;
 layout(constant_id = 7) const float SCALE = 1.0;
 layout(push_constant) uniform Push { float offset; uint count; } push;
@@ -171,7 +168,12 @@ void main() {
   uint i = gl_GlobalInvocationID.x;
   if (i < push.count) dst.v[i] = src.v[i] * SCALE + push.offset;
 }
-)");
+)";
+
+// kScaleShader over two dispatches with a barrier between them; and the pass is timed.
+TEST(VulkanRunner, SpecializationAndPushConstantsReachTheShader) {
+  fxt::testing::TempDir dir;
+  dir.write("scale.comp", kScaleShader);
   const VulkanContext& context = lavapipe();
   const CompiledShader shader = GlslCompiler(dir.path()).compile("scale.comp");
   ComputePipelineDesc desc;
@@ -266,17 +268,7 @@ std::vector<float> scaled(const VulkanContext& context, const ComputePipeline& p
 
 TEST(PipelineMemo, OneDefinitionIsMadeOnceWhateverItIsCalled) {
   fxt::testing::TempDir dir;
-  dir.write("scale.comp", R"(#version 460
-layout(local_size_x = 64) in;
-layout(constant_id = 7) const float SCALE = 1.0;
-layout(push_constant) uniform Push { float offset; uint count; } push;
-layout(set = 0, binding = 0) readonly buffer In { float v[]; } src;
-layout(set = 0, binding = 1) buffer Out { float v[]; } dst;
-void main() {
-  uint i = gl_GlobalInvocationID.x;
-  if (i < push.count) dst.v[i] = src.v[i] * SCALE + push.offset;
-}
-)");
+  dir.write("scale.comp", kScaleShader);
   VulkanOptions options;
   options.pipelineCacheDir.clear();
   const VulkanContext context(options);

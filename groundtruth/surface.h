@@ -36,10 +36,11 @@ vec3 shadeHit(const RayScene& rays, const RayHit& hit, const dvec3& rayDirection
 // The unit world-space normals of the triangles of static instances, made once as every hit
 // makes its own (the same bits): the motion-blur truth shades every sample's hit, and that
 // hit's transform, cross product, square root and divisions were 12% of its time on boombox
-// (bench/README.md). Instances past `maxTriangles` in all are left out (24 bytes a triangle).
+// (bench/README.md). 24 bytes a triangle of each static instance: instances past
+// `maxTriangles` in all (24 MiB at the default) are left out and shaded per hit.
 class StaticNormals {
  public:
-  explicit StaticNormals(const RayScene& rays, std::size_t maxTriangles = std::size_t{1} << 22);
+  explicit StaticNormals(const RayScene& rays, std::size_t maxTriangles = std::size_t{1} << 20);
   // The triangle's normal before it is turned to face a ray, or nullptr where its instance
   // moves or was left out, or the triangle has no area.
   [[nodiscard]] const dvec3* find(int instance, int primitive) const;

@@ -12,6 +12,7 @@ namespace fxt {
 
 class NodeOrigin {
  public:
+  // Holds on to the tracks of `node`'s chain: the scene outlives it, its nodes unchanged.
   NodeOrigin(const Scene& scene, int node);
 
   [[nodiscard]] dvec3 at(double t) const;

@@ -29,8 +29,8 @@ MotionBlurIntegrator::MotionBlurIntegrator(const RayScene& rays, MbSettings sett
     fixedCamera_.emplace(scene, shutter.center);
     footprint_.emplace(rays_);
   } else if (scene.nodeOnlyTranslatesWithin(scene.camera.node, shutter.open(), shutter.close())) {
-    translatingCamera_.emplace(scene, shutter.center);
-    cameraOrigin_.emplace(scene, scene.camera.node);
+    translatingCamera_.emplace(
+        TranslatingCamera{PinholeCamera(scene, shutter.center), NodeOrigin(scene, scene.camera.node)});
   }
 }
 
@@ -42,7 +42,7 @@ std::uint32_t MotionBlurIntegrator::pixelSeed(std::uint32_t seed, int x, int y) 
 Ray MotionBlurIntegrator::cameraRay(double px, double py, double frameTime) const {
   if (fixedCamera_) return fixedCamera_->ray(px, py);
   if (translatingCamera_) {
-    return {cameraOrigin_->at(frameTime), translatingCamera_->ray(px, py).direction};
+    return {translatingCamera_->origin.at(frameTime), translatingCamera_->center.ray(px, py).direction};
   }
   // Any other moving camera is evaluated exactly at each sample's time: about 100 ns a sample
   // (bench/README.md). Interpolating it would save that at the price of exactness, which is
@@ -77,7 +77,7 @@ MbEstimate MotionBlurIntegrator::estimate(double px, double py, std::uint32_t pi
                                           std::uint64_t* rays) const {
   const Scene& scene = rays_.scene();
   const ShutterInterval& shutter = scene.shutter;
-  const dvec3 direction = translatingCamera_ ? translatingCamera_->ray(px, py).direction : dvec3(0.0);
+  const dvec3 direction = translatingCamera_ ? translatingCamera_->center.ray(px, py).direction : dvec3(0.0);
   std::uint64_t traced = 0;
   MbEstimate e = estimateShutterAverage(
       settings_, pixelSeed, [&](std::span<const double> fractions, std::span<dvec3> colors) {
@@ -88,7 +88,7 @@ MbEstimate MotionBlurIntegrator::estimate(double px, double py, std::uint32_t pi
           const double t = shutter.open() + shutter.exposure * fractions[i];
           // A translating camera keeps the pixel's direction: only the origin is per sample.
           colors[i] = dvec3(translatingCamera_
-                                ? radiance({cameraOrigin_->at(t), direction}, t)
+                                ? radiance({translatingCamera_->origin.at(t), direction}, t)
                                 : radiance(px, py, t));
         }
         traced += fractions.size();

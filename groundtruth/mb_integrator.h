@@ -68,13 +68,16 @@ class MotionBlurIntegrator {
   StaticNormals normals_;  // every sample's hit is shaded
   // The camera when it is static over the shutter: one for every sample, as in the sharp frame.
   std::optional<PinholeCamera> fixedCamera_;
-  // The camera at the shutter center when it only translates over the shutter (a pan, a
-  // dolly): its axes, and so a pixel's ray direction, are those of every sample's camera; only
-  // the origin moves (NodeOrigin, Scene::worldPosition's bits). The same bits as a camera built
-  // per sample, but for the sign of an axis component that is exactly zero: the per-sample
-  // product adds translation * 0 to it, whose sign follows the translation's.
-  std::optional<PinholeCamera> translatingCamera_;
-  std::optional<NodeOrigin> cameraOrigin_;  // with translatingCamera_: its origin over time
+  // A camera that only translates over the shutter (a pan, a dolly): the camera at the shutter
+  // center, whose axes, and so a pixel's ray direction, are those of every sample's camera,
+  // and the origin over time (the bits of worldTransform(camera, t)[3]). The same bits as a
+  // camera built per sample, but for the sign of an axis component that is exactly zero: the
+  // per-sample product adds translation * 0 to it, whose sign follows the translation's.
+  struct TranslatingCamera {
+    PinholeCamera center;
+    NodeOrigin origin;
+  };
+  std::optional<TranslatingCamera> translatingCamera_;
   // Where moving geometry can be; only with a fixed camera (else every pixel moves).
   std::optional<MotionFootprint> footprint_;
 };

@@ -14,7 +14,9 @@ NodeOrigin::NodeOrigin(const Scene& scene, int node) {
 }
 
 dvec3 NodeOrigin::at(double t) const {
-  // Scene::worldPosition's product, term by term; a fixed level's matrix differs from
+  // Column 3 of each product in Scene::worldTransform, term by term in glm's order (column j
+  // of A * B is A[0] B[j][0] + A[1] B[j][1] + A[2] B[j][2] + A[3] B[j][3], left to right), so
+  // the bits are those of worldTransform(node, t)[3]. A fixed level's matrix differs from
   // evaluate(t).matrix() only in its translation, which is evaluated as evaluate() does.
   dvec4 p(0.0, 0.0, 0.0, 1.0);
   for (const Level& level : levels_) {

@@ -1,7 +1,8 @@
 // A node's world position over frame time, with what cannot move along its chain made once:
-// the bits of Scene::worldPosition(node, t). The motion-blur truth's translating camera asks
-// for it at every sample, where building every level's whole matrix (quaternion to matrix,
-// rotation and scale keys) took 6-10% of its time on boombox (perf, bench/README.md).
+// the bits of Scene::worldTransform(node, t)[3], a matrix-vector product a level instead of a
+// matrix product. The motion-blur truth's translating camera asks for it at every sample,
+// where building every level's whole matrix (quaternion to matrix, rotation and scale keys)
+// took 6-10% of its time on boombox (perf, bench/README.md).
 #pragma once
 
 #include <vector>

@@ -58,18 +58,6 @@ dmat4 Scene::worldTransform(int node, double t) const {
   return m;
 }
 
-dvec3 Scene::worldPosition(int node, double t) const {
-  // Column 3 of each product in worldTransform, term by term in glm's order (column j of
-  // A * B is A[0] B[j][0] + A[1] B[j][1] + A[2] B[j][2] + A[3] B[j][3], left to right), so
-  // the bits are those of worldTransform(node, t)[3].
-  dvec4 p(0.0, 0.0, 0.0, 1.0);
-  for (int n = node; n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) {
-    const dmat4 m = nodes[static_cast<std::size_t>(n)].track.evaluate(t).matrix();
-    p = m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + m[3] * p[3];
-  }
-  return dvec3(p);
-}
-
 bool Scene::nodeOnlyTranslatesWithin(int node, double t0, double t1) const {
   // The linear part of a product of affine matrices is the product of their linear parts.
   for (int n = node; n >= 0; n = nodes[static_cast<std::size_t>(n)].parent) {

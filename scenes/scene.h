@@ -119,9 +119,6 @@ struct Scene {
 
   // Object-to-world transform of `node` at frame time t (parents applied).
   [[nodiscard]] dmat4 worldTransform(int node, double t) const;
-  // Its origin in world space: worldTransform(node, t)[3], the same bits, with a
-  // matrix-vector product a level instead of a matrix product.
-  [[nodiscard]] dvec3 worldPosition(int node, double t) const;
   // True when the node's world transform is the same at every t in [t0, t1].
   [[nodiscard]] bool nodeStaticWithin(int node, double t0, double t1) const;
   // True when only the translations along its chain move in [t0, t1]: the world transform's

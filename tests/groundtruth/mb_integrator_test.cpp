@@ -347,7 +347,7 @@ TEST(MbIntegrator, TranslatingCameraTracesTheRaysOfACameraBuiltPerSample) {
 
 TEST(MbIntegrator, TranslatingCamerasKeepTheirAxesBitForBit) {
   // What the integrator's translating camera rests on, under a turned and scaled parent: the
-  // camera built at any time has the center camera's ray directions and worldPosition's origin.
+  // camera built at any time has the center camera's ray directions and NodeOrigin's origin.
   Scene scene;
   scene.resolution = {64, 36};
   Node rig;
@@ -363,10 +363,11 @@ TEST(MbIntegrator, TranslatingCamerasKeepTheirAxesBitForBit) {
   scene.camera.node = scene.addNode(camera);
   ASSERT_TRUE(scene.nodeOnlyTranslatesWithin(scene.camera.node, 0.25, 0.75));
   const PinholeCamera center(scene, 0.5);
+  const NodeOrigin cameraOrigin(scene, scene.camera.node);
   for (int i = 0; i <= 32; ++i) {
     const double t = 0.25 + 0.5 * i / 32.0;
     const PinholeCamera at(scene, t);
-    const dvec3 origin = scene.worldPosition(scene.camera.node, t);
+    const dvec3 origin = cameraOrigin.at(t);
     for (const dvec2 p : {dvec2(0.5, 0.5), dvec2(63.5, 35.5), dvec2(31.25, 17.75), dvec2(7.5, 30.5)}) {
       const Ray a = at.ray(p.x, p.y), b = center.ray(p.x, p.y);
       for (int c = 0; c < 3; ++c) {

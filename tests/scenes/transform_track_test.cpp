@@ -133,17 +133,6 @@ Scene translatingChain() {
   return scene;
 }
 
-TEST(Scene, WorldPositionIsTheWorldTransformsOriginBitForBit) {
-  const Scene scene = translatingChain();
-  for (int node = 0; node < 3; ++node) {
-    for (int i = 0; i <= 64; ++i) {
-      const double t = i / 64.0 + 1e-3 * i * i;
-      const dvec3 expected(scene.worldTransform(node, t)[3]), position = scene.worldPosition(node, t);
-      for (int c = 0; c < 3; ++c) ASSERT_EQ(position[c], expected[c]) << "node " << node << ", t " << t;
-    }
-  }
-}
-
 TEST(Scene, OnlyTranslatesWithinWalksTheWholeChain) {
   Scene scene = translatingChain();
   EXPECT_FALSE(scene.nodeStaticWithin(2, 0.25, 0.75));
@@ -198,7 +187,7 @@ TEST(TransformTrack, LinearPartConstantOnlyWhereNoKeyOrSpinCanMoveIt) {
   EXPECT_FALSE(track.linearPartConstant());
 }
 
-TEST(NodeOrigin, IsWorldPositionBitForBit) {
+TEST(NodeOrigin, IsTheWorldTransformsOriginBitForBit) {
   // translatingChain, then with a root that turns on keys (evaluated whole at every t) and a
   // middle that holds a -0.0 under a zero velocity (its sign follows t - referenceTime).
   Scene scene = translatingChain();
@@ -213,9 +202,10 @@ TEST(NodeOrigin, IsWorldPositionBitForBit) {
     for (int node = 0; node < 3; ++node) {
       const NodeOrigin origin(s, node);
       for (int i = -4; i <= 68; ++i) {
-        const double t = i / 64.0 + 1e-3 * i;
-        const dvec3 a = origin.at(t), b = s.worldPosition(node, t);
-        for (int c = 0; c < 3; ++c) ASSERT_TRUE(sameBits(a[c], b[c])) << "node " << node << ", t " << t;
+        for (const double t : {i / 64.0 + 1e-3 * i, i / 64.0 + 1e-3 * i * i}) {
+          const dvec3 a = origin.at(t), b(s.worldTransform(node, t)[3]);
+          for (int c = 0; c < 3; ++c) ASSERT_TRUE(sameBits(a[c], b[c])) << "node " << node << ", t " << t;
+        }
       }
     }
   }
